@@ -1,0 +1,211 @@
+//! Nonlinear H∞ attitude controller with integral action (paper §4, spec S21–S22).
+//!
+//! | code | paper | meaning | unit |
+//! | --- | --- | --- | --- |
+//! | `error` | e = η − ηr (ψ wrapped) | attitude error | rad |
+//! | `sigma` | ∫e dt | integral of the error | rad·s |
+//! | `a`, `b` | √(ω2² + 2ω1ω3)/ω1, ω3/ω1 | ratios of T = [ω1 I, √(ω2²+2ω1ω3) I, ω3 I] | 1/s, 1/s² |
+//! | `s` | ė + a e + b σ | sliding-like variable | rad/s |
+//! | `wu_inv2` | ωu⁻² | weight of the control effort | – |
+//! | output | τ_ηa | generalised torque | N·m |
+//!
+//! (S21) τηa = M(η) η̈r + C(η, η̇) η̇ − M(η) (a ė + b e) − (C(η, η̇) + ωu⁻² I) s,
+//! evaluated with the design model (nominal diagonal J) at the measured η, η̇. This is paper (28)
+//! with the sign of the integral term corrected (spec README, typo 1); it equals the K-form
+//! (S22) τηa = M η̈r + C η̇ − M (K_D ė + K_P e + K_I σ) without needing M⁻¹.
+//!
+//! Without integral action ω3 = 0 and σ ≡ 0 (a = ω2/ω1, b = 0).
+
+use super::filter::AttitudeReference;
+use super::{AttitudeController, AttitudeInput};
+use crate::error::{check, ConfigError, ControlError};
+use crate::model::kinematics::{wrap_angle, EulerTrig};
+use crate::model::{RotationalModel, RotationalTerms, VehicleParams};
+use nalgebra::{Matrix3, Vector3};
+
+const NAME: &str = "nonlinear H-infinity attitude";
+
+/// The tuning of paper §6 (`[controller.hinf]`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HinfTuning {
+    /// ω1 (> 0).
+    pub w1: f64,
+    /// ω2 (> 0).
+    pub w2: f64,
+    /// ω3 (≥ 0), the weight of the integral state.
+    pub w3: f64,
+    /// ωu (> 0), the weight of the control effort.
+    pub wu: f64,
+}
+
+impl Default for HinfTuning {
+    /// ω1 = 0.1, ω2 = 3, ω3 = 9, ωu = 1.5 (paper §6).
+    fn default() -> Self {
+        Self {
+            w1: 0.1,
+            w2: 3.0,
+            w3: 9.0,
+            wu: 1.5,
+        }
+    }
+}
+
+/// The validated, immutable gains of (S21).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HinfGains {
+    /// a = √(ω2² + 2 ω1 ω3) / ω1 [1/s].
+    pub a: f64,
+    /// b = ω3 / ω1 [1/s²]; 0 without integral action.
+    pub b: f64,
+    /// ωu⁻².
+    pub wu_inv2: f64,
+}
+
+/// The linear gains of the K-form (S22) at one (η, η̇).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeedbackMatrices {
+    /// K_D = a I + M⁻¹(C + ωu⁻² I).
+    pub k_d: Matrix3<f64>,
+    /// K_P = b I + a M⁻¹(C + ωu⁻² I).
+    pub k_p: Matrix3<f64>,
+    /// K_I = b M⁻¹(C + ωu⁻² I).
+    pub k_i: Matrix3<f64>,
+}
+
+impl HinfGains {
+    /// Gains of `tuning`; `integral_action = false` sets ω3 = 0 (then b = 0).
+    pub fn new(tuning: &HinfTuning, integral_action: bool) -> Result<Self, ConfigError> {
+        let w1 = check::positive("controller.hinf.w1", tuning.w1)?;
+        let w2 = check::positive("controller.hinf.w2", tuning.w2)?;
+        let w3 = check::non_negative("controller.hinf.w3", tuning.w3)?;
+        let wu = check::positive("controller.hinf.wu", tuning.wu)?;
+        let w3 = if integral_action { w3 } else { 0.0 };
+        Ok(Self {
+            a: (w2 * w2 + 2.0 * w1 * w3).sqrt() / w1,
+            b: w3 / w1,
+            wu_inv2: 1.0 / (wu * wu),
+        })
+    }
+
+    /// The K-form gains (S22) for these M and C; `None` if M is singular.
+    pub fn feedback_matrices(&self, terms: &RotationalTerms) -> Option<FeedbackMatrices> {
+        let m_inv_c = terms
+            .mass
+            .cholesky()?
+            .solve(&(terms.coriolis + Matrix3::identity() * self.wu_inv2));
+        let id = Matrix3::identity();
+        Some(FeedbackMatrices {
+            k_d: id * self.a + m_inv_c,
+            k_p: id * self.b + m_inv_c * self.a,
+            k_i: m_inv_c * self.b,
+        })
+    }
+
+    /// τηa of (S21) for error e, ė, integral σ and the model terms at (η, η̇) [N·m].
+    #[inline]
+    pub fn torque(
+        &self,
+        terms: &RotationalTerms,
+        eta_dot: &Vector3<f64>,
+        reference: &AttitudeReference,
+        error: &Vector3<f64>,
+        error_dot: &Vector3<f64>,
+        sigma: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        let s = error_dot + error * self.a + sigma * self.b;
+        terms.mass * (reference.eta_ddot - error_dot * self.a - error * self.b)
+            + terms.coriolis * (eta_dot - s)
+            - s * self.wu_inv2
+    }
+}
+
+/// The controller: gains, the design model, and its one piece of state, σ_η.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HinfAttitude {
+    gains: HinfGains,
+    model: RotationalModel,
+    /// h_att [s].
+    step: f64,
+    integral_action: bool,
+    anti_windup: bool,
+    /// σ_η [rad·s].
+    sigma: Vector3<f64>,
+}
+
+impl HinfAttitude {
+    /// A controller for the design `vehicle`, updated every `h_att` [s].
+    pub fn new(
+        vehicle: &VehicleParams,
+        tuning: &HinfTuning,
+        h_att: f64,
+        integral_action: bool,
+        anti_windup: bool,
+    ) -> Result<Self, ConfigError> {
+        vehicle.validate()?;
+        Ok(Self {
+            gains: HinfGains::new(tuning, integral_action)?,
+            model: vehicle.rotational_model(),
+            step: check::positive("timing.attitude_step_s", h_att)?,
+            integral_action,
+            anti_windup,
+            sigma: Vector3::zeros(),
+        })
+    }
+
+    /// The gains.
+    pub fn gains(&self) -> &HinfGains {
+        &self.gains
+    }
+
+    /// σ_η [rad·s].
+    pub fn integral(&self) -> &Vector3<f64> {
+        &self.sigma
+    }
+
+    /// Sets σ_η [rad·s] (for tests and warm starts).
+    pub fn set_integral(&mut self, sigma: Vector3<f64>) {
+        self.sigma = sigma;
+    }
+}
+
+/// e = η − ηr with the yaw error wrapped to (−π, π].
+#[inline]
+pub(crate) fn attitude_error(eta: &Vector3<f64>, reference: &Vector3<f64>) -> Vector3<f64> {
+    let mut e = eta - reference;
+    e[2] = wrap_angle(e[2]);
+    e
+}
+
+impl AttitudeController for HinfAttitude {
+    fn reset(&mut self) {
+        self.sigma = Vector3::zeros();
+    }
+
+    fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError> {
+        input.check_finite(NAME)?;
+        let trig = EulerTrig::new(&input.eta);
+        let terms = self.model.terms(&trig, &input.eta_dot);
+        let r = &input.reference;
+        let e = attitude_error(&input.eta, &r.eta);
+        let e_dot = input.eta_dot - r.eta_dot;
+        let tau = self
+            .gains
+            .torque(&terms, &input.eta_dot, r, &e, &e_dot, &self.sigma);
+        if !tau.iter().all(|v| v.is_finite()) {
+            return Err(ControlError::NonFiniteOutput {
+                controller: NAME,
+                what: "tau_eta",
+            });
+        }
+        if self.integral_action {
+            for i in 0..3 {
+                // Anti-windup (control.md §2): freeze σ_i while the actuator clamps body torque
+                // i, so the integral does not grow on an error the actuator cannot remove.
+                if !(self.anti_windup && input.torque_saturated[i]) {
+                    self.sigma[i] += self.step * e[i];
+                }
+            }
+        }
+        Ok(tau)
+    }
+}

@@ -1,0 +1,65 @@
+//! The time grid (simulation.md): every time of a scenario is an integer number of plant steps.
+//!
+//! A time t is on the grid of step h when |t/h − round(t/h)| ≤ 1e-9 · max(1, t/h); it then counts
+//! as round(t/h) steps. At run time t_k = (k as f64) · h and events compare integers.
+//!
+//! Because float multiplication by h > 0 is monotonic, for integers k and n,
+//! `k ≥ n ⇔ (k as f64) * h ≥ (n as f64) * h`: a boundary stored as `n as f64 * h` and compared with
+//! t_k = `k as f64 * h` decides exactly as the integer comparison would. Paths use this to take a
+//! plain time argument.
+
+use crate::error::{check, ConfigError, Rule};
+
+/// Relative tolerance of the grid test (simulation.md).
+pub const GRID_TOLERANCE: f64 = 1e-9;
+
+/// The number of steps of length `step` [s] in `t` [s], or an error naming `key` if `t` is not
+/// finite, negative, or not an integer multiple of `step` (called `step_name` in the message).
+pub fn steps(key: &str, t: f64, step: f64, step_name: &str) -> Result<u64, ConfigError> {
+    check::non_negative(key, t)?;
+    let ratio = t / step;
+    let n = ratio.round();
+    if (ratio - n).abs() <= GRID_TOLERANCE * ratio.max(1.0) && n < 1e15 {
+        Ok(n as u64)
+    } else {
+        Err(ConfigError::new(
+            key,
+            Rule::NotOnGrid {
+                value: t,
+                step,
+                step_name: step_name.to_string(),
+            },
+        ))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn on_grid_times_count_as_rounded_steps() {
+        assert_eq!(steps("t", 0.05, 0.001, "h").unwrap(), 50);
+        assert_eq!(steps("t", 40.0, 0.001, "h").unwrap(), 40_000);
+        assert_eq!(steps("t", 0.3, 0.1, "h").unwrap(), 3); // 0.3/0.1 = 2.9999999999999996
+        assert_eq!(steps("t", 0.0, 0.001, "h").unwrap(), 0);
+    }
+
+    #[test]
+    fn off_grid_and_bad_times_are_rejected_with_the_key() {
+        let e = steps(
+            "disturbance[0].start_s",
+            5.0005,
+            0.001,
+            "timing.plant_step_s",
+        )
+        .unwrap_err();
+        assert_eq!(e.key, "disturbance[0].start_s");
+        assert!(e
+            .to_string()
+            .contains("not an integer multiple of timing.plant_step_s"));
+        assert!(steps("t", -1.0, 0.001, "h").is_err());
+        assert!(steps("t", f64::NAN, 0.001, "h").is_err());
+        assert!(steps("t", 1e300, 0.001, "h").is_err());
+    }
+}

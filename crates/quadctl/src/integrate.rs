@@ -1,0 +1,45 @@
+//! One classical Runge–Kutta step (model.md S7: "classical RK4 at step h").
+//!
+//! The state type is any vector-space element (`Add` + `Mul<f64>`); the derivative has the same
+//! type. The plant renormalises its quaternion after the step, in one place
+//! ([`crate::model::plant::Plant::step`]); this function knows nothing of quaternions.
+
+use std::ops::{Add, Mul};
+
+/// x(t + h) by RK4 for ẋ = f(t, x). `f` must be pure: it is called four times per step, at
+/// t, t + h/2 (twice) and t + h.
+#[inline]
+pub fn rk4_step<S, F>(x: &S, t: f64, h: f64, f: F) -> S
+where
+    S: Copy + Add<Output = S> + Mul<f64, Output = S>,
+    F: Fn(f64, &S) -> S,
+{
+    let k1 = f(t, x);
+    let k2 = f(t + 0.5 * h, &(*x + k1 * (0.5 * h)));
+    let k3 = f(t + 0.5 * h, &(*x + k2 * (0.5 * h)));
+    let k4 = f(t + h, &(*x + k3 * h));
+    *x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector2;
+
+    #[test]
+    fn rk4_is_fourth_order_on_harmonic_oscillator() {
+        // ẍ = −x from (1, 0): exact x(t) = cos t. The global error of RK4 scales as h⁴.
+        let f = |_t: f64, s: &Vector2<f64>| Vector2::new(s[1], -s[0]);
+        let error = |h: f64| {
+            let n = (1.0 / h).round() as usize;
+            let mut s = Vector2::new(1.0, 0.0);
+            for _ in 0..n {
+                s = rk4_step(&s, 0.0, h, f);
+            }
+            (s[0] - 1.0f64.cos()).abs()
+        };
+        let ratio = error(0.02) / error(0.01);
+        assert!((ratio - 16.0).abs() < 0.5, "error ratio {ratio}, want ≈ 16");
+        assert!(error(0.01) < 1e-9);
+    }
+}

@@ -1,0 +1,130 @@
+//! Physical parameters: the nominal vehicle the controllers are designed for (model.md §2) and
+//! the uncertain plant the simulator integrates (S8).
+
+use super::design::RotationalModel;
+use crate::error::{check, ConfigError, Rule};
+use nalgebra::{Matrix3, Vector3};
+
+/// Nominal parameters of the design model (paper §6).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleParams {
+    /// Mass m [kg].
+    pub mass: f64,
+    /// Arm length l [m] (kept for rotor-level actuators; unused by the `ideal` actuator).
+    pub arm_length: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity: f64,
+    /// Diagonal inertia [Ixx, Iyy, Izz] [kg·m²].
+    pub inertia: Vector3<f64>,
+}
+
+impl VehicleParams {
+    /// The vehicle of paper §6: m = 0.74 kg, l = 0.21 m, g = 9.81 m/s², Ixx = Iyy = 0.004,
+    /// Izz = 0.0084 kg·m².
+    pub fn paper() -> Self {
+        Self {
+            mass: 0.74,
+            arm_length: 0.21,
+            gravity: 9.81,
+            inertia: Vector3::new(0.004, 0.004, 0.0084),
+        }
+    }
+
+    /// Checks every field (keys of the `[vehicle]` table).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check::positive("vehicle.mass_kg", self.mass)?;
+        check::positive("vehicle.arm_length_m", self.arm_length)?;
+        check::positive("vehicle.gravity_m_s2", self.gravity)?;
+        check::positive_all("vehicle.inertia_kg_m2", self.inertia.as_slice())
+    }
+
+    /// Hover thrust m g [N].
+    pub fn hover_thrust(&self) -> f64 {
+        self.mass * self.gravity
+    }
+
+    /// The design rotational model, J = diag(Ixx, Iyy, Izz).
+    pub fn rotational_model(&self) -> RotationalModel {
+        RotationalModel::diagonal(&self.inertia)
+    }
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self::paper()
+    }
+}
+
+/// Parameters of the simulated plant (S8): m_p = (1 + δm) m, J_p = (1 + δJ) J_diag + J_cross.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantParams {
+    /// Mass m_p [kg].
+    pub mass: f64,
+    /// Gravitational acceleration g [m/s²].
+    pub gravity: f64,
+    /// Full inertia tensor J_p, body frame [kg·m²].
+    pub inertia: Matrix3<f64>,
+    /// J_p⁻¹ [1/(kg·m²)], computed once.
+    pub inertia_inverse: Matrix3<f64>,
+}
+
+impl PlantParams {
+    /// The plant of `vehicle` with `mass_scale` = 1 + δm, `inertia_scale` = 1 + δJ and the
+    /// cross inertia `cross` = [Ixy, Ixz, Iyz] [kg·m²] of (S8). Rejects a J_p that is not positive
+    /// definite (key `plant.cross_inertia_kg_m2`).
+    pub fn new(
+        vehicle: &VehicleParams,
+        mass_scale: f64,
+        inertia_scale: f64,
+        cross: [f64; 3],
+    ) -> Result<Self, ConfigError> {
+        vehicle.validate()?;
+        check::positive("plant.mass_scale", mass_scale)?;
+        check::positive("plant.inertia_scale", inertia_scale)?;
+        check::finite_all("plant.cross_inertia_kg_m2", &cross)?;
+        let [ixy, ixz, iyz] = cross;
+        let j_cross = Matrix3::new(0.0, -ixy, -ixz, -ixy, 0.0, -iyz, -ixz, -iyz, 0.0);
+        Self::from_inertia(
+            mass_scale * vehicle.mass,
+            vehicle.gravity,
+            Matrix3::from_diagonal(&(inertia_scale * vehicle.inertia)) + j_cross,
+        )
+    }
+
+    /// A plant with an explicit mass [kg] and inertia tensor [kg·m²] (symmetric positive
+    /// definite, checked).
+    pub fn from_inertia(
+        mass: f64,
+        gravity: f64,
+        inertia: Matrix3<f64>,
+    ) -> Result<Self, ConfigError> {
+        check::positive("plant.mass_scale", mass)?;
+        check::positive("vehicle.gravity_m_s2", gravity)?;
+        let symmetric = (inertia - inertia.transpose()).amax() <= 1e-15 * inertia.amax();
+        let inertia_inverse = inertia
+            .cholesky()
+            .filter(|_| symmetric)
+            .map(|c| c.inverse())
+            .ok_or_else(|| {
+                ConfigError::new(
+                    "plant.cross_inertia_kg_m2",
+                    Rule::Other(format!(
+                        "the plant inertia J_p = (inertia_scale) J_diag + J_cross must be \
+                         symmetric positive definite; here J_p = {:?}",
+                        inertia.as_slice()
+                    )),
+                )
+            })?;
+        Ok(Self {
+            mass,
+            gravity,
+            inertia,
+            inertia_inverse,
+        })
+    }
+
+    /// The nominal plant: the design vehicle itself, no cross inertia.
+    pub fn nominal(vehicle: &VehicleParams) -> Result<Self, ConfigError> {
+        Self::new(vehicle, 1.0, 1.0, [0.0; 3])
+    }
+}

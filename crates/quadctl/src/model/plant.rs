@@ -1,0 +1,227 @@
+//! The simulated plant (S7): quaternion Newton–Euler with a full inertia tensor.
+//!
+//! | code | paper / spec | meaning | unit |
+//! | --- | --- | --- | --- |
+//! | `position` | p = ξ | position, inertial frame | m |
+//! | `velocity` | v = ξ̇ | velocity, inertial frame | m/s |
+//! | `attitude` | q | unit quaternion body → inertial (Hamilton) | – |
+//! | `body_rate` | ω = [p q r]ᵀ | angular velocity, body frame | rad/s |
+//!
+//! ```text
+//! ṗ = v,   m_p v̇ = U1 R(q) e3 − m_p g e3 + F_d,   q̇ = ½ q ⊗ [0, ω],   J_p ω̇ = τ_b − ω × J_p ω + τ_d
+//! ```
+
+use super::actuator::AppliedInput;
+use super::disturbance::Wrench;
+use super::kinematics::{euler_from_quaternion, quaternion_from_euler, EulerTrig};
+use super::params::PlantParams;
+use crate::integrate::rk4_step;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use std::ops::{Add, Mul};
+
+/// The plant state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlantState {
+    /// Position p, inertial frame [m].
+    pub position: Vector3<f64>,
+    /// Velocity v, inertial frame [m/s].
+    pub velocity: Vector3<f64>,
+    /// Attitude q, body → inertial.
+    pub attitude: UnitQuaternion<f64>,
+    /// Body rate ω [rad/s].
+    pub body_rate: Vector3<f64>,
+}
+
+/// The full-state measurement the controllers receive (model.md §3): p, v, η from q, η̇ = W⁻¹ ω.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Measurement {
+    /// Position [m].
+    pub position: Vector3<f64>,
+    /// Velocity [m/s].
+    pub velocity: Vector3<f64>,
+    /// Euler angles η = [φ θ ψ] [rad], ψ in (−π, π].
+    pub eta: Vector3<f64>,
+    /// Euler rates η̇ [rad/s].
+    pub eta_dot: Vector3<f64>,
+}
+
+impl Measurement {
+    /// Every component finite.
+    pub fn is_finite(&self) -> bool {
+        self.position.iter().all(|v| v.is_finite())
+            && self.velocity.iter().all(|v| v.is_finite())
+            && self.eta.iter().all(|v| v.is_finite())
+            && self.eta_dot.iter().all(|v| v.is_finite())
+    }
+}
+
+impl PlantState {
+    /// A state from position [m], velocity [m/s], Euler angles [rad] and body rate [rad/s].
+    pub fn from_euler(
+        position: Vector3<f64>,
+        velocity: Vector3<f64>,
+        eta: Vector3<f64>,
+        body_rate: Vector3<f64>,
+    ) -> Self {
+        Self {
+            position,
+            velocity,
+            attitude: quaternion_from_euler(&eta),
+            body_rate,
+        }
+    }
+
+    /// Euler angles of the attitude [rad].
+    pub fn euler(&self) -> Vector3<f64> {
+        euler_from_quaternion(&self.attitude)
+    }
+
+    /// What the controllers measure.
+    pub fn measure(&self) -> Measurement {
+        let eta = self.euler();
+        let eta_dot = EulerTrig::new(&eta).euler_rate_matrix_inverse() * self.body_rate;
+        Measurement {
+            position: self.position,
+            velocity: self.velocity,
+            eta,
+            eta_dot,
+        }
+    }
+
+    /// Every component finite.
+    pub fn is_finite(&self) -> bool {
+        self.position.iter().all(|v| v.is_finite())
+            && self.velocity.iter().all(|v| v.is_finite())
+            && self.attitude.coords.iter().all(|v| v.is_finite())
+            && self.body_rate.iter().all(|v| v.is_finite())
+    }
+}
+
+/// The state as a vector-space element for RK4 (the quaternion as a plain 4-vector; it is
+/// renormalised once after the step).
+#[derive(Debug, Clone, Copy)]
+struct Flat {
+    p: Vector3<f64>,
+    v: Vector3<f64>,
+    q: Quaternion<f64>,
+    w: Vector3<f64>,
+}
+
+impl Add for Flat {
+    type Output = Flat;
+    #[inline]
+    fn add(self, o: Flat) -> Flat {
+        Flat {
+            p: self.p + o.p,
+            v: self.v + o.v,
+            q: self.q + o.q,
+            w: self.w + o.w,
+        }
+    }
+}
+
+impl Mul<f64> for Flat {
+    type Output = Flat;
+    #[inline]
+    fn mul(self, s: f64) -> Flat {
+        Flat {
+            p: self.p * s,
+            v: self.v * s,
+            q: self.q * s,
+            w: self.w * s,
+        }
+    }
+}
+
+/// The plant: parameters and the right-hand side of (S7).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plant {
+    params: PlantParams,
+}
+
+impl Plant {
+    /// A plant with these parameters.
+    pub fn new(params: PlantParams) -> Self {
+        Self { params }
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &PlantParams {
+        &self.params
+    }
+
+    /// (S7) at a flat state. R(q) e3 is computed as q e3 q* / ‖q‖², correct for the
+    /// non-unit intermediate quaternions of the RK4 stages.
+    #[inline]
+    fn derivative(&self, x: &Flat, input: &AppliedInput, wrench: &Wrench) -> Flat {
+        let (w, i, j, k) = (x.q.w, x.q.i, x.q.j, x.q.k);
+        let norm2 = w * w + i * i + j * j + k * k;
+        let thrust_dir = Vector3::new(
+            2.0 * (i * k + w * j),
+            2.0 * (j * k - w * i),
+            w * w - i * i - j * j + k * k,
+        ) / norm2;
+        let m = self.params.mass;
+        let acc = (input.thrust * thrust_dir - m * self.params.gravity * Vector3::z()
+            + wrench.force_w)
+            / m;
+        let q_dot = x.q * Quaternion::from_imag(x.w) * 0.5;
+        let j_w = self.params.inertia * x.w;
+        let w_dot =
+            self.params.inertia_inverse * (input.torque_body - x.w.cross(&j_w) + wrench.torque_b);
+        Flat {
+            p: x.v,
+            v: acc,
+            q: q_dot,
+            w: w_dot,
+        }
+    }
+
+    /// One RK4 step of length `h` [s] with the input and the wrench held (zero-order hold,
+    /// simulation.md step 5), then q renormalised.
+    #[inline]
+    pub fn step(
+        &self,
+        state: &PlantState,
+        input: &AppliedInput,
+        wrench: &Wrench,
+        h: f64,
+    ) -> PlantState {
+        self.step_with(state, 0.0, h, |_, _| (*input, *wrench))
+    }
+
+    /// One RK4 step from time `t` [s] where the input and the wrench may depend on the stage
+    /// time and state (`inputs(t_stage, state_stage)`, the stage attitude normalised). Used to
+    /// apply a generalised torque continuously, τ_b = W(η)⁻ᵀ τ_η(t), when comparing with the
+    /// design model; the simulator holds them constant ([`Plant::step`]).
+    #[inline]
+    pub fn step_with<F>(&self, state: &PlantState, t: f64, h: f64, inputs: F) -> PlantState
+    where
+        F: Fn(f64, &PlantState) -> (AppliedInput, Wrench),
+    {
+        let x = Flat {
+            p: state.position,
+            v: state.velocity,
+            q: *state.attitude.quaternion(),
+            w: state.body_rate,
+        };
+        let y = rk4_step(&x, t, h, |ts, s| {
+            let stage = PlantState {
+                position: s.p,
+                velocity: s.v,
+                attitude: UnitQuaternion::new_normalize(s.q),
+                body_rate: s.w,
+            };
+            let (input, wrench) = inputs(ts, &stage);
+            self.derivative(s, &input, &wrench)
+        });
+        PlantState {
+            position: y.p,
+            velocity: y.v,
+            // Renormalised once per step, here. A NaN quaternion stays NaN and is caught by the
+            // divergence check (S11).
+            attitude: UnitQuaternion::new_unchecked(y.q / y.q.norm()),
+            body_rate: y.w,
+        }
+    }
+}

@@ -1,0 +1,305 @@
+//! A path made of pieces (scenarios.md `stretches`).
+//!
+//! Piece i covers [t_i, t_i + duration_i); the last one also covers its end instant, and after it
+//! the path holds its end point with zero derivatives. `line`, `smooth` and `arc` start where the
+//! previous piece ended; an `arc` takes its radius and start angle from that point and keeps its
+//! z; a `step` jumps to `to_m` at its start and holds; `yaw_rad` on any piece steps ψr at the
+//! piece's start and holds until another piece sets one. Within a piece the derivatives are the
+//! piece's own (zero for hold and step, constant velocity for line, analytic for arc and smooth).
+//!
+//! Piece boundaries are integer plant-step counts; they are stored as `n as f64 * h`, so
+//! comparing them with t_k = k h decides exactly as comparing k with n (see [`crate::grid`]).
+
+use super::{Path, PathSample};
+use crate::error::{check, ConfigError, Rule};
+use crate::grid;
+use nalgebra::{Vector2, Vector3};
+
+/// `path.piece[i].kind`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum PieceKind {
+    /// Stay where the previous piece ended.
+    Hold,
+    /// Straight to `to_m` at constant velocity.
+    Line,
+    /// Circular arc about `center_m` (x, y) through `sweep_rad` (positive: counter-clockwise) at
+    /// constant angular rate, at constant z.
+    Arc,
+    /// Jump to `to_m` at the piece's start, then hold.
+    Step,
+    /// To `to_m` along the minimum-jerk profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵.
+    Smooth,
+}
+
+/// One `[[path.piece]]` table.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct PieceConfig {
+    /// What the piece does.
+    pub kind: PieceKind,
+    /// Duration [s], > 0, a multiple of the plant step.
+    pub duration_s: f64,
+    /// End point [m] (`line`, `step`, `smooth`).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub to_m: Option<[f64; 3]>,
+    /// Arc centre [x, y] [m] (`arc`).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub center_m: Option<[f64; 2]>,
+    /// Arc sweep [rad] (`arc`), positive counter-clockwise.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub sweep_rad: Option<f64>,
+    /// ψr from this piece's start on [rad] (any kind).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub yaw_rad: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Shape {
+    Hold {
+        at: Vector3<f64>,
+    },
+    Line {
+        from: Vector3<f64>,
+        to: Vector3<f64>,
+    },
+    Arc {
+        center: Vector2<f64>,
+        radius: f64,
+        angle0: f64,
+        sweep: f64,
+        z: f64,
+    },
+    Smooth {
+        from: Vector3<f64>,
+        to: Vector3<f64>,
+    },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Piece {
+    /// Start time t_i = n_i h [s].
+    start: f64,
+    /// End time [s] (start of the next piece).
+    end: f64,
+    shape: Shape,
+    yaw: f64,
+}
+
+/// A validated path of pieces.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Pieces {
+    pieces: Vec<Piece>,
+}
+
+impl Shape {
+    /// Position, velocity, acceleration at normalised time τ ∈ [0, 1] of a piece of duration `d`.
+    fn eval(&self, tau: f64, d: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let zero = Vector3::zeros();
+        match *self {
+            Shape::Hold { at } => (at, zero, zero),
+            Shape::Line { from, to } => (from + (to - from) * tau, (to - from) / d, zero),
+            Shape::Arc {
+                center,
+                radius,
+                angle0,
+                sweep,
+                z,
+            } => {
+                let rate = sweep / d;
+                let (s, c) = (angle0 + sweep * tau).sin_cos();
+                (
+                    Vector3::new(center.x + radius * c, center.y + radius * s, z),
+                    Vector3::new(-radius * rate * s, radius * rate * c, 0.0),
+                    Vector3::new(-radius * rate * rate * c, -radius * rate * rate * s, 0.0),
+                )
+            }
+            Shape::Smooth { from, to } => {
+                let (t2, t3) = (tau * tau, tau * tau * tau);
+                let s = 10.0 * t3 - 15.0 * t3 * tau + 6.0 * t3 * t2;
+                let s_dot = (30.0 * t2 - 60.0 * t3 + 30.0 * t2 * t2) / d;
+                let s_ddot = (60.0 * tau - 180.0 * t2 + 120.0 * t3) / (d * d);
+                let delta = to - from;
+                (from + delta * s, delta * s_dot, delta * s_ddot)
+            }
+        }
+    }
+
+    fn end_point(&self) -> Vector3<f64> {
+        self.eval(1.0, 1.0).0
+    }
+}
+
+impl Pieces {
+    /// Builds the path from `start` [m] and `start_yaw` [rad]; durations are checked against the
+    /// plant step `h` [s]. Errors name `path.piece[i].<key>`.
+    pub fn new(
+        start: Vector3<f64>,
+        start_yaw: f64,
+        configs: &[PieceConfig],
+        h: f64,
+    ) -> Result<Self, ConfigError> {
+        check::finite_all("path.start_m", start.as_slice())?;
+        check::finite("path.start_yaw_rad", start_yaw)?;
+        if configs.is_empty() {
+            return Err(ConfigError::new(
+                "path.piece",
+                Rule::Other("a path of kind \"pieces\" needs at least one [[path.piece]]".into()),
+            ));
+        }
+        let mut pieces = Vec::with_capacity(configs.len());
+        let mut point = start;
+        let mut yaw = start_yaw;
+        let mut steps_so_far: u64 = 0;
+        for (i, c) in configs.iter().enumerate() {
+            let key = |k: &str| format!("path.piece[{i}].{k}");
+            let kind_name = format!("{:?}", c.kind).to_lowercase();
+            let context = format!("for a piece of kind \"{kind_name}\"");
+            let require = |k: &str, present: bool| {
+                if present {
+                    Ok(())
+                } else {
+                    Err(ConfigError::new(
+                        key(k),
+                        Rule::Missing {
+                            context: context.clone(),
+                        },
+                    ))
+                }
+            };
+            let forbid = |k: &str, present: bool| {
+                if present {
+                    Err(ConfigError::new(
+                        key(k),
+                        Rule::NotAllowed {
+                            context: context.clone(),
+                        },
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            check::positive(&key("duration_s"), c.duration_s)?;
+            let n = grid::steps(&key("duration_s"), c.duration_s, h, "timing.plant_step_s")?;
+            if n == 0 {
+                return Err(ConfigError::new(
+                    key("duration_s"),
+                    Rule::Other(format!(
+                        "must be at least one plant step ({h} s), got {}",
+                        c.duration_s
+                    )),
+                ));
+            }
+            if let Some(y) = c.yaw_rad {
+                yaw = check::finite(&key("yaw_rad"), y)?;
+            }
+            if let Some(to) = c.to_m {
+                check::finite_all(&key("to_m"), &to)?;
+            }
+            let to = c.to_m.map(Vector3::from);
+            let shape = match c.kind {
+                PieceKind::Hold | PieceKind::Step => {
+                    forbid("center_m", c.center_m.is_some())?;
+                    forbid("sweep_rad", c.sweep_rad.is_some())?;
+                    if c.kind == PieceKind::Hold {
+                        forbid("to_m", to.is_some())?;
+                        Shape::Hold { at: point }
+                    } else {
+                        require("to_m", to.is_some())?;
+                        Shape::Hold {
+                            at: to.unwrap_or(point),
+                        }
+                    }
+                }
+                PieceKind::Line | PieceKind::Smooth => {
+                    require("to_m", to.is_some())?;
+                    forbid("center_m", c.center_m.is_some())?;
+                    forbid("sweep_rad", c.sweep_rad.is_some())?;
+                    let to = to.unwrap_or(point);
+                    if c.kind == PieceKind::Line {
+                        Shape::Line { from: point, to }
+                    } else {
+                        Shape::Smooth { from: point, to }
+                    }
+                }
+                PieceKind::Arc => {
+                    forbid("to_m", to.is_some())?;
+                    require("center_m", c.center_m.is_some())?;
+                    require("sweep_rad", c.sweep_rad.is_some())?;
+                    let center = Vector2::from(c.center_m.unwrap_or_default());
+                    check::finite_all(&key("center_m"), center.as_slice())?;
+                    let sweep = check::finite(&key("sweep_rad"), c.sweep_rad.unwrap_or_default())?;
+                    let offset = point.xy() - center;
+                    let radius = offset.norm();
+                    if radius <= 1e-9 {
+                        return Err(ConfigError::new(
+                            key("center_m"),
+                            Rule::Other(format!(
+                                "the arc starts where the previous piece ends, ({}, {}), which is \
+                                 its centre: the radius would be 0",
+                                point.x, point.y
+                            )),
+                        ));
+                    }
+                    Shape::Arc {
+                        center,
+                        radius,
+                        angle0: offset.y.atan2(offset.x),
+                        sweep,
+                        z: point.z,
+                    }
+                }
+            };
+            let start_steps = steps_so_far;
+            steps_so_far += n;
+            pieces.push(Piece {
+                start: start_steps as f64 * h,
+                end: steps_so_far as f64 * h,
+                shape,
+                yaw,
+            });
+            point = shape.end_point();
+        }
+        Ok(Self { pieces })
+    }
+
+    /// Total duration of the pieces [s].
+    pub fn duration(&self) -> f64 {
+        self.pieces.last().map_or(0.0, |p| p.end)
+    }
+}
+
+impl Path for Pieces {
+    fn sample(&self, t: f64) -> PathSample {
+        // The last piece whose start is ≤ t (the first one before its start).
+        let i = self.pieces.iter().rposition(|p| t >= p.start).unwrap_or(0);
+        let p = &self.pieces[i];
+        let d = p.end - p.start;
+        let last = i + 1 == self.pieces.len();
+        let (position, velocity, acceleration) = if last && t > p.end {
+            (p.shape.end_point(), Vector3::zeros(), Vector3::zeros())
+        } else {
+            p.shape.eval(((t - p.start) / d).clamp(0.0, 1.0), d)
+        };
+        PathSample {
+            position,
+            velocity,
+            acceleration,
+            yaw: p.yaw,
+        }
+    }
+}

@@ -1,0 +1,296 @@
+//! The multi-rate loop of simulation.md. One plant step k (t_k = k h), k = 0 … N − 1:
+//!
+//! 1. measure p, v, η (from q), η̇ = W⁻¹ ω;
+//! 2. if k is a multiple of Δt/h: the position controller, with the path at t_k → U1, ηc;
+//! 3. if k is a multiple of h_att/h: the attitude controller with the filter's state at t_k,
+//!    then the filter advances (S20) → τηa;
+//! 4. a non-finite command (or a controller error) stops the run `non_finite` at t_k; otherwise
+//!    the actuator (S9) maps and clamps it, held until the next update;
+//! 5. RK4 from t_k to t_k+1 with the disturbances held at their value at t_k; q renormalised;
+//! 6. the validity check (S11) on the new state; on failure the run stops at t_k+1.
+//!
+//! Nothing is allocated inside the loop: the trace and the timing buffers are reserved before it
+//! (only a divergence formats its one-line explanation).
+
+use super::termination::{DivergenceReason, Termination, ValidityLimits};
+use super::timing::Timing;
+use super::trace::{Trace, TraceRow};
+use crate::control::{AttitudeReference, Cascade, PositionCommand};
+use crate::model::kinematics::wrap_angle;
+use crate::model::{ActuatorLimits, AppliedInput, Disturbances, EulerTrig, Plant, PlantState};
+use crate::path::{Path, PathSample};
+use nalgebra::Vector3;
+use std::time::Instant;
+
+/// Everything a run needs, built from a scenario or by hand.
+#[derive(Debug)]
+pub struct Simulation {
+    /// Rates and duration.
+    pub timing: Timing,
+    /// The plant (S7–S8).
+    pub plant: Plant,
+    /// Actuator limits (S9).
+    pub actuator: ActuatorLimits,
+    /// Disturbances (S10).
+    pub disturbances: Disturbances,
+    /// The reference path.
+    pub path: Box<dyn Path>,
+    /// The controllers.
+    pub controller: Cascade,
+    /// The initial plant state.
+    pub initial: PlantState,
+    /// The validity set (S11).
+    pub limits: ValidityLimits,
+    /// Measure the wall time of each controller update (metrics.md "control time").
+    pub measure_control_time: bool,
+}
+
+/// Wall times of the controller updates [µs].
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ControlTimes {
+    /// One entry per position update.
+    pub position_us: Vec<f64>,
+    /// One entry per attitude update.
+    pub attitude_us: Vec<f64>,
+}
+
+/// What a run produced.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunOutput {
+    /// Every row, k = 0 … N (up to the first bad row if the run diverged).
+    pub trace: Trace,
+    /// How it ended.
+    pub termination: Termination,
+    /// Measured controller update times (empty if not measured).
+    pub control_times: ControlTimes,
+    /// The rates the run used.
+    pub timing: Timing,
+}
+
+/// The commands in force.
+#[derive(Clone, Copy)]
+struct Held {
+    position: PositionCommand,
+    torque: Vector3<f64>,
+    reference: AttitudeReference,
+    applied: AppliedInput,
+}
+
+impl Simulation {
+    /// Runs the scenario from its initial state (controllers reset). Repeating a run gives a
+    /// bit-identical trace.
+    pub fn run(&mut self) -> RunOutput {
+        let timing = self.timing;
+        let h = timing.plant_step();
+        let n = timing.steps;
+        let mut rows = Vec::with_capacity(n as usize + 1);
+        let mut times = ControlTimes::default();
+        if self.measure_control_time {
+            times
+                .position_us
+                .reserve(((n / timing.position_every) + 1) as usize);
+            times
+                .attitude_us
+                .reserve(((n / timing.attitude_every) + 1) as usize);
+        }
+
+        let mut state = self.initial;
+        let m0 = state.measure();
+        self.controller.reset(&m0.eta);
+        let mut held = Held {
+            position: PositionCommand {
+                thrust: 0.0,
+                attitude: m0.eta,
+                thrust_limited: false,
+                tilt_limited: false,
+            },
+            torque: Vector3::zeros(),
+            reference: self.controller.filter_state(),
+            applied: AppliedInput::zero(),
+        };
+        let mut sample = self.path.sample(0.0);
+        if let Some((reason, detail)) = self.check(&state, &sample) {
+            rows.push(row(0, 0.0, &state, state.euler(), &sample, &held, false));
+            return self.finish(rows, times, diverged(reason, 0.0, detail));
+        }
+
+        for k in 0..n {
+            let t = timing.time(k);
+            let m = state.measure();
+            let position_update = k % timing.position_every == 0;
+            let mut failure = None;
+            if position_update {
+                let start = self.measure_control_time.then(Instant::now);
+                match self.controller.position_update(&m, &sample) {
+                    Ok(c) => held.position = c,
+                    Err(e) => {
+                        held.position.thrust = f64::NAN;
+                        held.position.attitude = Vector3::repeat(f64::NAN);
+                        failure = Some(e.to_string());
+                    }
+                }
+                if let Some(s) = start {
+                    times.position_us.push(s.elapsed().as_secs_f64() * 1e6);
+                }
+            }
+            if failure.is_none() && k % timing.attitude_every == 0 {
+                let start = self.measure_control_time.then(Instant::now);
+                let (reference, result) = self.controller.attitude_update(
+                    &m,
+                    &held.position.attitude,
+                    held.applied.saturation.torque,
+                );
+                held.reference = reference;
+                match result {
+                    Ok(tau) => held.torque = tau,
+                    Err(e) => {
+                        held.torque = Vector3::repeat(f64::NAN);
+                        failure = Some(e.to_string());
+                    }
+                }
+                if let Some(s) = start {
+                    times.attitude_us.push(s.elapsed().as_secs_f64() * 1e6);
+                }
+            }
+            // Step 4: the commands must be finite before they reach the actuator.
+            let finite = held.position.thrust.is_finite()
+                && held.position.attitude.iter().all(|v| v.is_finite())
+                && held.torque.iter().all(|v| v.is_finite());
+            held.applied =
+                self.actuator
+                    .apply(&EulerTrig::new(&m.eta), held.position.thrust, &held.torque);
+            rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
+            if failure.is_some() || !finite {
+                let detail = failure.unwrap_or_else(|| {
+                    format!(
+                        "non-finite command (U1 = {}, ηc = {:?}, τηa = {:?})",
+                        held.position.thrust,
+                        held.position.attitude.as_slice(),
+                        held.torque.as_slice()
+                    )
+                });
+                return self.finish(
+                    rows,
+                    times,
+                    diverged(DivergenceReason::NonFinite, t, detail),
+                );
+            }
+
+            let wrench = self.disturbances.wrench(k, t);
+            state = self.plant.step(&state, &held.applied, &wrench, h);
+            let t_next = timing.time(k + 1);
+            sample = self.path.sample(t_next);
+            if let Some((reason, detail)) = self.check(&state, &sample) {
+                held.reference = self.controller.filter_state();
+                rows.push(row(
+                    k + 1,
+                    t_next,
+                    &state,
+                    state.euler(),
+                    &sample,
+                    &held,
+                    false,
+                ));
+                return self.finish(rows, times, diverged(reason, t_next, detail));
+            }
+        }
+        // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
+        // the commands held from step N − 1; no controller runs at T.
+        held.reference = self.controller.filter_state();
+        rows.push(row(
+            n,
+            timing.time(n),
+            &state,
+            state.euler(),
+            &sample,
+            &held,
+            false,
+        ));
+        self.finish(rows, times, Termination::Completed)
+    }
+
+    fn finish(
+        &self,
+        rows: Vec<TraceRow>,
+        control_times: ControlTimes,
+        termination: Termination,
+    ) -> RunOutput {
+        RunOutput {
+            trace: Trace { rows },
+            termination,
+            control_times,
+            timing: self.timing,
+        }
+    }
+
+    /// (S11): finite, |φ|, |θ| < π/2 − 0.05, ‖p − p_ref‖ ≤ the limit.
+    fn check(&self, state: &PlantState, sample: &PathSample) -> Option<(DivergenceReason, String)> {
+        if !state.is_finite() {
+            return Some((
+                DivergenceReason::NonFinite,
+                "the plant state is not finite".to_string(),
+            ));
+        }
+        let eta = state.euler();
+        for (i, name) in [(0, "φ"), (1, "θ")] {
+            if eta[i].abs() >= self.limits.max_tilt {
+                return Some((
+                    DivergenceReason::Tilt,
+                    format!(
+                        "|{name}| = {:.4} rad reached the limit π/2 − 0.05 = {:.4} rad",
+                        eta[i].abs(),
+                        self.limits.max_tilt
+                    ),
+                ));
+            }
+        }
+        let error = (state.position - sample.position).norm();
+        if error > self.limits.max_position_error {
+            return Some((
+                DivergenceReason::Position,
+                format!(
+                    "position error {error:.3} m exceeds termination.max_position_error_m = {} m",
+                    self.limits.max_position_error
+                ),
+            ));
+        }
+        None
+    }
+}
+
+fn diverged(reason: DivergenceReason, t: f64, detail: String) -> Termination {
+    Termination::Diverged { reason, t, detail }
+}
+
+fn row(
+    k: u64,
+    t: f64,
+    state: &PlantState,
+    eta: Vector3<f64>,
+    sample: &PathSample,
+    held: &Held,
+    position_update: bool,
+) -> TraceRow {
+    let mut eta_ref = held.reference.eta;
+    eta_ref[2] = wrap_angle(eta_ref[2]);
+    TraceRow {
+        step: k,
+        t,
+        position: state.position,
+        velocity: state.velocity,
+        eta,
+        body_rate: state.body_rate,
+        position_ref: sample.position,
+        velocity_ref: sample.velocity,
+        eta_ref,
+        thrust_cmd: held.position.thrust,
+        torque_cmd: held.torque,
+        thrust: held.applied.thrust,
+        torque_body: held.applied.torque_body,
+        eta_cmd: held.position.attitude,
+        actuator_saturated: held.applied.saturation.any(),
+        position_update,
+        thrust_limited: position_update && held.position.thrust_limited,
+        tilt_limited: position_update && held.position.tilt_limited,
+    }
+}

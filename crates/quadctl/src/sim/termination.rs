@@ -1,0 +1,77 @@
+//! How a run ends (simulation.md "Termination", S11).
+
+use std::fmt;
+
+/// Why a run stopped early.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DivergenceReason {
+    /// |φ| or |θ| ≥ π/2 − 0.05 rad.
+    Tilt,
+    /// ‖p − p_ref(t)‖ beyond `termination.max_position_error_m`.
+    Position,
+    /// A NaN or ∞ in the state or in a command.
+    NonFinite,
+}
+
+impl DivergenceReason {
+    /// The word used in `metrics.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            DivergenceReason::Tilt => "tilt",
+            DivergenceReason::Position => "position",
+            DivergenceReason::NonFinite => "non_finite",
+        }
+    }
+}
+
+/// The end of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Termination {
+    /// Ran to T.
+    Completed,
+    /// Stopped at `t` [s] because of `reason`; `detail` says what was seen.
+    Diverged {
+        /// Why.
+        reason: DivergenceReason,
+        /// When [s] (the time of the first bad row).
+        t: f64,
+        /// What, in words (e.g. `|θ| = 1.53 rad`).
+        detail: String,
+    },
+}
+
+impl Termination {
+    /// True for [`Termination::Completed`].
+    pub fn is_completed(&self) -> bool {
+        matches!(self, Termination::Completed)
+    }
+}
+
+impl fmt::Display for Termination {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Termination::Completed => write!(f, "completed"),
+            Termination::Diverged { reason, t, detail } => {
+                write!(f, "diverged ({}) at t = {t} s: {detail}", reason.name())
+            }
+        }
+    }
+}
+
+/// The plant's validity set (S11).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValidityLimits {
+    /// |φ|, |θ| must stay below this [rad] (π/2 − 0.05).
+    pub max_tilt: f64,
+    /// ‖p − p_ref‖ must stay at or below this [m] (default 50).
+    pub max_position_error: f64,
+}
+
+impl Default for ValidityLimits {
+    fn default() -> Self {
+        Self {
+            max_tilt: std::f64::consts::FRAC_PI_2 - 0.05,
+            max_position_error: 50.0,
+        }
+    }
+}

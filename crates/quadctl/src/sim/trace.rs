@@ -1,0 +1,82 @@
+//! The trace of a run (simulation.md "The trace"): row k holds the state measured at t_k, the
+//! path at t_k, and the commands in force over [t_k, t_k+1).
+
+use nalgebra::Vector3;
+
+/// One row of the trace.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TraceRow {
+    /// Plant step index k.
+    pub step: u64,
+    /// t_k = k h [s].
+    pub t: f64,
+    /// Position p [m].
+    pub position: Vector3<f64>,
+    /// Velocity v [m/s].
+    pub velocity: Vector3<f64>,
+    /// Euler angles η [rad] (ψ in (−π, π]).
+    pub eta: Vector3<f64>,
+    /// Body rate ω [rad/s].
+    pub body_rate: Vector3<f64>,
+    /// Path position ξr(t_k) [m].
+    pub position_ref: Vector3<f64>,
+    /// Path velocity ξ̇r(t_k) [m/s].
+    pub velocity_ref: Vector3<f64>,
+    /// The attitude reference ηr the attitude loop tracks (filter output) [rad], ψ wrapped.
+    pub eta_ref: Vector3<f64>,
+    /// Commanded thrust U1 after the controller's clamp [N].
+    pub thrust_cmd: f64,
+    /// Commanded generalised torque τηa [N·m].
+    pub torque_cmd: Vector3<f64>,
+    /// Applied thrust [N].
+    pub thrust: f64,
+    /// Applied body torque τ_b [N·m].
+    pub torque_body: Vector3<f64>,
+    /// The position loop's attitude command ηc, before the filter [rad].
+    pub eta_cmd: Vector3<f64>,
+    /// The actuator clamped some channel over this step.
+    pub actuator_saturated: bool,
+    /// A position update happened at this row.
+    pub position_update: bool,
+    /// At this row's position update the controller clamped U1.
+    pub thrust_limited: bool,
+    /// At this row's position update the controller scaled ū to the tilt limit.
+    pub tilt_limited: bool,
+}
+
+impl TraceRow {
+    /// Every number of the row finite.
+    pub fn is_finite(&self) -> bool {
+        let v = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
+        self.t.is_finite()
+            && v(&self.position)
+            && v(&self.velocity)
+            && v(&self.eta)
+            && v(&self.body_rate)
+            && v(&self.position_ref)
+            && v(&self.velocity_ref)
+            && v(&self.eta_ref)
+            && self.thrust_cmd.is_finite()
+            && v(&self.torque_cmd)
+            && self.thrust.is_finite()
+            && v(&self.torque_body)
+            && v(&self.eta_cmd)
+    }
+
+    /// Position error p − ξr [m].
+    pub fn position_error(&self) -> Vector3<f64> {
+        self.position - self.position_ref
+    }
+
+    /// Attitude error η − ηr [rad], yaw wrapped.
+    pub fn attitude_error(&self) -> Vector3<f64> {
+        crate::control::hinf::attitude_error(&self.eta, &self.eta_ref)
+    }
+}
+
+/// All rows of a run, k = 0 … N (fewer if it diverged).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Trace {
+    /// The rows in time order.
+    pub rows: Vec<TraceRow>,
+}

@@ -1,0 +1,66 @@
+//! Shared helpers of the integration tests: loading the reference vectors of
+//! `shared/spec/vectors/` (copied into `tests/data/`).
+#![allow(dead_code)]
+
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use serde_json::Value;
+
+/// The parsed `tests/data/<name>`.
+pub fn vectors(name: &str) -> Value {
+    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
+
+pub fn f(v: &Value) -> f64 {
+    v.as_f64().expect("number")
+}
+
+pub fn vec3(v: &Value) -> Vector3<f64> {
+    let a = v.as_array().expect("array");
+    assert_eq!(a.len(), 3);
+    Vector3::new(f(&a[0]), f(&a[1]), f(&a[2]))
+}
+
+pub fn mat3(v: &Value) -> Matrix3<f64> {
+    let rows = v.as_array().expect("rows");
+    assert_eq!(rows.len(), 3);
+    Matrix3::from_fn(|i, j| f(&rows[i][j]))
+}
+
+pub fn dvec(v: &Value) -> DVector<f64> {
+    DVector::from_iterator(
+        v.as_array().expect("array").len(),
+        v.as_array().unwrap().iter().map(f),
+    )
+}
+
+pub fn dmat(v: &Value) -> DMatrix<f64> {
+    let rows = v.as_array().expect("rows");
+    let n = rows.len();
+    let m = rows[0].as_array().expect("row").len();
+    DMatrix::from_fn(n, m, |i, j| f(&rows[i][j]))
+}
+
+/// Largest absolute entry of a − b.
+pub fn max_abs_diff<'a>(
+    a: impl IntoIterator<Item = &'a f64>,
+    b: impl IntoIterator<Item = &'a f64>,
+) -> f64 {
+    a.into_iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs())
+        .fold(0.0, f64::max)
+}
+
+/// Largest relative entry difference |a − b| / max(|b|, floor).
+pub fn max_rel_diff<'a>(
+    a: impl IntoIterator<Item = &'a f64>,
+    b: impl IntoIterator<Item = &'a f64>,
+    floor: f64,
+) -> f64 {
+    a.into_iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).abs() / y.abs().max(floor))
+        .fold(0.0, f64::max)
+}

@@ -3,8 +3,12 @@
 //! Exit status: 0 done; 1 a run diverged (its files are still written); 2 bad input.
 
 mod builtin;
+mod load;
+mod output;
+mod run;
 
-use clap::{Parser, Subcommand};
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
@@ -18,8 +22,32 @@ struct Cli {
     command: Command,
 }
 
+/// `--controller`.
+#[derive(Clone, Copy, ValueEnum)]
+enum ControllerArg {
+    /// E-SSPC position loop + nonlinear H∞ attitude loop.
+    MpcHinf,
+    /// Integral backstepping.
+    Backstepping,
+}
+
 #[derive(Subcommand)]
 enum Command {
+    /// Run one scenario and write trace.csv, metrics.json and scenario.toml.
+    Run {
+        /// A built-in scenario name (see `quadctl scenarios`) or a path to a TOML file.
+        scenario: String,
+        /// Override controller.kind.
+        #[arg(long, value_enum)]
+        controller: Option<ControllerArg>,
+        /// Output folder (default out/<scenario>-<controller>).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Override any scenario key by its dotted path, e.g. --set plant.mass_scale=1.3
+        /// (the value is parsed as TOML; a bare word is a string).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
     /// List the built-in scenarios.
     Scenarios,
     /// Print a built-in scenario file (start your own from a copy).
@@ -27,23 +55,55 @@ enum Command {
         /// Built-in scenario name.
         name: String,
     },
+    /// Check a scenario file without running it.
+    Validate {
+        /// A path to a TOML file (or a built-in name).
+        file: String,
+        /// Overrides, as for `run`.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
 }
 
 /// A failure with the exit status it maps to.
-struct Failure {
-    code: u8,
-    message: String,
+pub struct Failure {
+    /// 1 diverged, 2 bad input (or an output that could not be written).
+    pub code: u8,
+    /// One or a few lines.
+    pub message: String,
 }
 
-fn bad_input(message: impl Into<String>) -> Failure {
-    Failure {
-        code: 2,
-        message: message.into(),
+impl From<load::InputError> for Failure {
+    fn from(e: load::InputError) -> Self {
+        Failure {
+            code: 2,
+            message: e.to_string(),
+        }
     }
 }
 
-fn run(cli: Cli) -> Result<(), Failure> {
+fn controller_set(c: Option<ControllerArg>) -> Option<String> {
+    c.map(|c| {
+        let name = match c {
+            ControllerArg::MpcHinf => "mpc-hinf",
+            ControllerArg::Backstepping => "backstepping",
+        };
+        format!("controller.kind={name}")
+    })
+}
+
+fn execute(cli: Cli) -> Result<(), Failure> {
     match cli.command {
+        Command::Run {
+            scenario,
+            controller,
+            out,
+            mut sets,
+        } => {
+            sets.extend(controller_set(controller));
+            let s = load::load(&scenario, &sets)?;
+            run::run_and_write(&s, out)
+        }
         Command::Scenarios => {
             for (name, text) in builtin::BUILTIN {
                 let description = text
@@ -60,11 +120,24 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 print!("{text}");
                 Ok(())
             }
-            None => Err(bad_input(format!(
-                "no built-in scenario named \"{name}\" (built-in: {})",
-                builtin::names()
-            ))),
+            None => Err(Failure {
+                code: 2,
+                message: format!(
+                    "no built-in scenario named \"{name}\" (built-in: {})",
+                    builtin::names()
+                ),
+            }),
         },
+        Command::Validate { file, sets } => {
+            let s = load::load(&file, &sets)?;
+            println!(
+                "{file}: valid ({} s, controller {}, {} disturbance(s))",
+                s.duration_s,
+                s.controller.kind.name(),
+                s.disturbance.len()
+            );
+            Ok(())
+        }
     }
 }
 
@@ -77,7 +150,7 @@ fn main() -> ExitCode {
             return ExitCode::from(code);
         }
     };
-    match run(cli) {
+    match execute(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(f) => {
             eprintln!("quadctl: {}", f.message);

@@ -25,8 +25,10 @@ pub mod control;
 pub mod error;
 pub mod grid;
 pub mod integrate;
+pub mod metrics;
 pub mod model;
 pub mod path;
+pub mod scenario;
 pub mod sim;
 
 pub use error::{ConfigError, ControlError, Rule};

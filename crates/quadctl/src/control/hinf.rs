@@ -19,7 +19,7 @@
 use super::filter::AttitudeReference;
 use super::{AttitudeController, AttitudeInput};
 use crate::error::{check, ConfigError, ControlError};
-use crate::model::kinematics::{wrap_angle, EulerTrig};
+use crate::model::kinematics::{attitude_error, EulerTrig};
 use crate::model::{RotationalModel, RotationalTerms, VehicleParams};
 use nalgebra::{Matrix3, Vector3};
 
@@ -27,6 +27,8 @@ const NAME: &str = "nonlinear H-infinity attitude";
 
 /// The tuning of paper §6 (`[controller.hinf]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct HinfTuning {
     /// ω1 (> 0).
     pub w1: f64,
@@ -166,14 +168,6 @@ impl HinfAttitude {
     pub fn set_integral(&mut self, sigma: Vector3<f64>) {
         self.sigma = sigma;
     }
-}
-
-/// e = η − ηr with the yaw error wrapped to (−π, π].
-#[inline]
-pub(crate) fn attitude_error(eta: &Vector3<f64>, reference: &Vector3<f64>) -> Vector3<f64> {
-    let mut e = eta - reference;
-    e[2] = wrap_angle(e[2]);
-    e
 }
 
 impl AttitudeController for HinfAttitude {

@@ -6,6 +6,10 @@
 //!
 //! - [`filter`]: the attitude-reference filter (S20);
 //! - [`hinf`]: the nonlinear H∞ attitude controller (S21–S22);
+//! - [`reference`]: the trajectory generator (S12);
+//! - [`esspc`]: the E-SSPC height and x–y controllers (S13–S18);
+//! - [`inversion`]: tilt limit and attitude inversion (S19);
+//! - [`backstepping`]: the integral backstepping baseline (S23);
 //! - [`cascade`]: position controller, filter and attitude controller composed.
 //!
 //! Two traits, because each has two implementations: a [`PositionController`] (E-SSPC, the
@@ -13,18 +17,81 @@
 //! part). Gains are immutable validated values; controller state is only
 //! the integrators.
 
+pub mod backstepping;
 pub mod cascade;
+pub mod esspc;
 pub mod filter;
 pub mod hinf;
+pub mod inversion;
+pub mod reference;
 
 pub use cascade::Cascade;
+pub use esspc::{Esspc, EsspcTuning};
 pub use filter::{AttitudeFilter, AttitudeReference, FilterKind};
 pub use hinf::{HinfAttitude, HinfGains, HinfTuning};
 
-use crate::error::ControlError;
+use crate::error::{check, ConfigError, ControlError, Rule};
 use crate::model::Measurement;
 use crate::path::PathSample;
 use nalgebra::Vector3;
+
+/// The position controller's own limits (`[controller]`: `thrust_min_n`, `thrust_max_n`,
+/// `tilt_max_rad`). A controller never reads the plant's actuator settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CommandLimits {
+    /// Lowest commanded thrust [N].
+    pub thrust_min: f64,
+    /// Highest commanded thrust [N].
+    pub thrust_max: f64,
+    /// Largest total tilt acos(cθ cφ) commanded [rad], in (0, π/2).
+    pub tilt_max: f64,
+}
+
+impl Default for CommandLimits {
+    /// U1 ∈ [0, 20] N, tilt ≤ 0.5 rad.
+    fn default() -> Self {
+        Self {
+            thrust_min: 0.0,
+            thrust_max: 20.0,
+            tilt_max: 0.5,
+        }
+    }
+}
+
+impl CommandLimits {
+    /// Checks the limits.
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        check::finite("controller.thrust_min_n", self.thrust_min)?;
+        check::finite("controller.thrust_max_n", self.thrust_max)?;
+        if self.thrust_min >= self.thrust_max {
+            return Err(ConfigError::new(
+                "controller.thrust_min_n",
+                Rule::Other(format!(
+                    "must be < controller.thrust_max_n = {}, got {}",
+                    self.thrust_max, self.thrust_min
+                )),
+            ));
+        }
+        check::open_interval(
+            "controller.tilt_max_rad",
+            self.tilt_max,
+            0.0,
+            std::f64::consts::FRAC_PI_2,
+            "(0, pi/2)",
+        )?;
+        Ok(())
+    }
+
+    /// U1 clamped to the limits, and whether the clamp was active (S19 step 1). `f64::clamp`
+    /// propagates a NaN instead of turning it into a limit.
+    #[inline]
+    pub fn clamp_thrust(&self, thrust: f64) -> (f64, bool) {
+        (
+            thrust.clamp(self.thrust_min, self.thrust_max),
+            thrust < self.thrust_min || thrust > self.thrust_max,
+        )
+    }
+}
 
 /// What a position controller commands at one outer update.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -37,6 +104,30 @@ pub struct PositionCommand {
     pub thrust_limited: bool,
     /// The controller scaled ū to the tilt limit.
     pub tilt_limited: bool,
+}
+
+/// Refuses a non-finite measurement or path sample: a position controller never computes on a
+/// NaN (the simulator ends the run `non_finite`).
+pub(crate) fn check_position_inputs(
+    controller: &'static str,
+    m: &Measurement,
+    r: &PathSample,
+) -> Result<(), ControlError> {
+    if !m.is_finite() {
+        return Err(ControlError::NonFiniteInput {
+            controller,
+            what: "measurement",
+        });
+    }
+    let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
+    if !(finite(&r.position) && finite(&r.velocity) && finite(&r.acceleration) && r.yaw.is_finite())
+    {
+        return Err(ControlError::NonFiniteInput {
+            controller,
+            what: "path sample",
+        });
+    }
+    Ok(())
 }
 
 /// An outer-loop controller: (measurement, path sample) → (U1, ηc), at Δt.

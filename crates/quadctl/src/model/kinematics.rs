@@ -127,6 +127,14 @@ pub fn wrap_angle(angle: f64) -> f64 {
     a
 }
 
+/// e = η − ηr [rad] with the yaw error wrapped to (−π, π].
+#[inline]
+pub fn attitude_error(eta: &Vector3<f64>, reference: &Vector3<f64>) -> Vector3<f64> {
+    let mut e = eta - reference;
+    e[2] = wrap_angle(e[2]);
+    e
+}
+
 /// Euler angles [φ, θ, ψ] [rad] of a rotation matrix (simulation.md): φ = atan2(R32, R33),
 /// θ = asin(clamp(−R31, −1, 1)), ψ = atan2(R21, R11) mapped to (−π, π].
 pub fn euler_from_rotation(r: &Matrix3<f64>) -> Vector3<f64> {

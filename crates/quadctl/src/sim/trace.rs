@@ -70,7 +70,7 @@ impl TraceRow {
 
     /// Attitude error η − ηr [rad], yaw wrapped.
     pub fn attitude_error(&self) -> Vector3<f64> {
-        crate::control::hinf::attitude_error(&self.eta, &self.eta_ref)
+        crate::model::kinematics::attitude_error(&self.eta, &self.eta_ref)
     }
 }
 

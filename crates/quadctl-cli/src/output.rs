@@ -1,0 +1,245 @@
+//! The files of a run (interfaces.md "Output of run"): `trace.csv`, `metrics.json`,
+//! `scenario.toml`.
+
+use anyhow::{Context, Result};
+use quadctl::metrics::Metrics;
+use quadctl::scenario::Scenario;
+use quadctl::sim::{RunOutput, Termination, TraceRow};
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The columns of `trace.csv`: the normative ones of interfaces.md, in order, then ours.
+pub const TRACE_COLUMNS: [&str; 36] = [
+    "t_s",
+    "x_m",
+    "y_m",
+    "z_m",
+    "vx_m_s",
+    "vy_m_s",
+    "vz_m_s",
+    "phi_rad",
+    "theta_rad",
+    "psi_rad",
+    "p_rad_s",
+    "q_rad_s",
+    "r_rad_s",
+    "x_ref_m",
+    "y_ref_m",
+    "z_ref_m",
+    "phi_ref_rad",
+    "theta_ref_rad",
+    "psi_ref_rad",
+    "thrust_cmd_n",
+    "tau_phi_cmd_n_m",
+    "tau_theta_cmd_n_m",
+    "tau_psi_cmd_n_m",
+    "thrust_n",
+    "tau_x_n_m",
+    "tau_y_n_m",
+    "tau_z_n_m",
+    "phi_cmd_rad",
+    "theta_cmd_rad",
+    "psi_cmd_rad",
+    // Beyond the normative columns:
+    "vx_ref_m_s",
+    "vy_ref_m_s",
+    "vz_ref_m_s",
+    "actuator_saturated",
+    "thrust_limited",
+    "tilt_limited",
+];
+
+/// The numbers of one row, in [`TRACE_COLUMNS`] order.
+pub fn row_values(r: &TraceRow) -> [f64; 36] {
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    [
+        r.t,
+        r.position.x,
+        r.position.y,
+        r.position.z,
+        r.velocity.x,
+        r.velocity.y,
+        r.velocity.z,
+        r.eta.x,
+        r.eta.y,
+        r.eta.z,
+        r.body_rate.x,
+        r.body_rate.y,
+        r.body_rate.z,
+        r.position_ref.x,
+        r.position_ref.y,
+        r.position_ref.z,
+        r.eta_ref.x,
+        r.eta_ref.y,
+        r.eta_ref.z,
+        r.thrust_cmd,
+        r.torque_cmd.x,
+        r.torque_cmd.y,
+        r.torque_cmd.z,
+        r.thrust,
+        r.torque_body.x,
+        r.torque_body.y,
+        r.torque_body.z,
+        r.eta_cmd.x,
+        r.eta_cmd.y,
+        r.eta_cmd.z,
+        r.velocity_ref.x,
+        r.velocity_ref.y,
+        r.velocity_ref.z,
+        flag(r.actuator_saturated),
+        flag(r.thrust_limited),
+        flag(r.tilt_limited),
+    ]
+}
+
+/// Shortest text that reads back to the same f64: plain decimal in a readable range, else
+/// scientific (Rust's `{}` and `{:e}` are both shortest round-trip).
+pub fn write_number(out: &mut String, x: f64) {
+    let a = x.abs();
+    if x == 0.0 || (1e-4..1e15).contains(&a) || !x.is_finite() {
+        let _ = write!(out, "{x}");
+    } else {
+        let _ = write!(out, "{x:e}");
+    }
+}
+
+/// Writes `trace.csv`: every `log_every`-th row and always the last.
+pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64) -> Result<()> {
+    let file =
+        std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
+    let mut w = csv::Writer::from_writer(std::io::BufWriter::with_capacity(1 << 20, file));
+    w.write_record(TRACE_COLUMNS)?;
+    let mut fields: Vec<String> = vec![String::with_capacity(24); TRACE_COLUMNS.len()];
+    let last = rows.len().saturating_sub(1);
+    for (i, r) in rows.iter().enumerate() {
+        if i % log_every.max(1) as usize != 0 && i != last {
+            continue;
+        }
+        for (field, v) in fields.iter_mut().zip(row_values(r)) {
+            field.clear();
+            write_number(field, v);
+        }
+        w.write_record(&fields)?;
+    }
+    w.flush()
+        .with_context(|| format!("cannot write {}", path.display()))?;
+    Ok(())
+}
+
+/// `termination` in `metrics.json`.
+#[derive(Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum TerminationJson {
+    Completed,
+    Diverged {
+        reason: &'static str,
+        t_s: f64,
+        detail: String,
+    },
+}
+
+/// `metrics.json`.
+#[derive(Serialize)]
+struct MetricsFile<'a> {
+    scenario: &'a str,
+    controller: &'a str,
+    termination: TerminationJson,
+    #[serde(flatten)]
+    metrics: &'a Metrics,
+}
+
+/// The JSON text of `metrics.json`.
+pub fn metrics_json(
+    scenario: &Scenario,
+    termination: &Termination,
+    metrics: &Metrics,
+) -> Result<String> {
+    let termination = match termination {
+        Termination::Completed => TerminationJson::Completed,
+        Termination::Diverged { reason, t, detail } => TerminationJson::Diverged {
+            reason: reason.name(),
+            t_s: *t,
+            detail: detail.clone(),
+        },
+    };
+    let file = MetricsFile {
+        scenario: &scenario.name,
+        controller: scenario.controller.kind.name(),
+        termination,
+        metrics,
+    };
+    Ok(serde_json::to_string_pretty(&file)? + "\n")
+}
+
+/// The TOML text of the resolved scenario (every default written out).
+pub fn scenario_toml(scenario: &Scenario) -> Result<String> {
+    let body = toml::to_string(&scenario.resolved()).context("cannot serialise the scenario")?;
+    Ok(format!(
+        "# The scenario as run, every default filled in: `quadctl run scenario.toml` repeats it.\n{body}"
+    ))
+}
+
+/// Writes the three files of a run into `dir` (created if needed).
+pub fn write_run(
+    dir: &Path,
+    scenario: &Scenario,
+    run: &RunOutput,
+    metrics: &Metrics,
+) -> Result<()> {
+    std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    write_trace(
+        &dir.join("trace.csv"),
+        &run.trace.rows,
+        scenario.simulation.log_every,
+    )?;
+    let write = |name: &str, text: String| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))
+    };
+    write(
+        "metrics.json",
+        metrics_json(scenario, &run.termination, metrics)?,
+    )?;
+    write("scenario.toml", scenario_toml(scenario)?)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_read_back_to_the_same_f64() {
+        let values = [
+            0.0,
+            -0.0,
+            1.0,
+            -2.5,
+            0.1,
+            1.0 / 3.0,
+            1e-4,
+            9.99e-5,
+            1e-300,
+            5e-324,
+            1e15,
+            123456789.125,
+            -1.7976931348623157e308,
+            2.0f64.sqrt(),
+            std::f64::consts::PI * 1e-9,
+        ];
+        for v in values {
+            let mut s = String::new();
+            write_number(&mut s, v);
+            assert_eq!(
+                s.parse::<f64>().unwrap().to_bits(),
+                v.to_bits(),
+                "{v} → {s}"
+            );
+            assert!(s.len() <= 25, "{s}");
+        }
+        let mut s = String::new();
+        write_number(&mut s, f64::NAN);
+        assert_eq!(s, "NaN");
+    }
+}

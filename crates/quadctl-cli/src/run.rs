@@ -1,0 +1,59 @@
+//! `quadctl run`: one scenario, its files, a short summary.
+
+use crate::output;
+use crate::Failure;
+use quadctl::metrics;
+use quadctl::scenario::Scenario;
+use quadctl::sim::{RunOutput, Termination};
+use std::path::{Path, PathBuf};
+
+/// Builds and runs a validated scenario (building cannot fail after `load::load`, which has
+/// already built it once; an error here is still reported, not unwrapped).
+pub fn simulate(s: &Scenario) -> Result<RunOutput, Failure> {
+    let mut sim = s.build().map_err(|e| Failure {
+        code: 2,
+        message: format!("{}: {e}", s.name),
+    })?;
+    Ok(sim.run())
+}
+
+/// The default output folder of `run`.
+pub fn default_out(s: &Scenario) -> PathBuf {
+    Path::new("out").join(format!("{}-{}", s.name, s.controller.kind.name()))
+}
+
+/// `quadctl run`.
+pub fn run_and_write(s: &Scenario, out: Option<PathBuf>) -> Result<(), Failure> {
+    let dir = out.unwrap_or_else(|| default_out(s));
+    let run = simulate(s)?;
+    let m = metrics::compute(&run.trace, &run.control_times);
+    output::write_run(&dir, s, &run, &m).map_err(|e| Failure {
+        code: 2,
+        message: format!("{e:#}"),
+    })?;
+    let ise = m.ise;
+    println!(
+        "{} with {}: {}\n  ISE  x {:.4}  y {:.4}  z {:.4}  φ {:.4}  θ {:.4}  ψ {:.4}\n  IADU U1 {:.4}  τφ {:.4}  τθ {:.4}  τψ {:.4}\n  files in {}",
+        s.name,
+        s.controller.kind.name(),
+        run.termination,
+        ise.x,
+        ise.y,
+        ise.z,
+        ise.phi,
+        ise.theta,
+        ise.psi,
+        m.iadu.thrust,
+        m.iadu.tau_phi,
+        m.iadu.tau_theta,
+        m.iadu.tau_psi,
+        dir.display()
+    );
+    match &run.termination {
+        Termination::Completed => Ok(()),
+        t => Err(Failure {
+            code: 1,
+            message: format!("run {t}; trace and metrics written to {}", dir.display()),
+        }),
+    }
+}

@@ -1,0 +1,316 @@
+//! The `quadctl` binary end to end: the files of `run`, exit codes, and messages for bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+fn quadctl(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_quadctl"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+/// A fresh empty folder under the system temp dir.
+fn temp_dir(tag: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!(
+        "quadctl-cli-{}-{}-{tag}",
+        std::process::id(),
+        N.fetch_add(1, Ordering::SeqCst)
+    ));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// The normative columns of interfaces.md, in order.
+const COLUMNS: &str =
+    "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,r_rad_s,\
+x_ref_m,y_ref_m,z_ref_m,phi_ref_rad,theta_ref_rad,psi_ref_rad,\
+thrust_cmd_n,tau_phi_cmd_n_m,tau_theta_cmd_n_m,tau_psi_cmd_n_m,\
+thrust_n,tau_x_n_m,tau_y_n_m,tau_z_n_m,\
+phi_cmd_rad,theta_cmd_rad,psi_cmd_rad";
+
+fn read_trace(dir: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut r = csv::Reader::from_path(dir.join("trace.csv")).unwrap();
+    let header = r.headers().unwrap().iter().map(str::to_string).collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            rec.unwrap()
+                .iter()
+                .map(|f| f.parse::<f64>().unwrap())
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn run_writes_the_three_files_of_interfaces_md() {
+    let out = temp_dir("run");
+    let o = quadctl(&[
+        "run",
+        "circle",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=2.0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_trace(&out);
+    assert!(
+        header.join(",").starts_with(COLUMNS),
+        "{}",
+        header.join(",")
+    );
+    assert_eq!(rows.len(), 2001, "rows k = 0 … N");
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[2000][0], 2.0);
+    assert_eq!(rows[0][1..4], [0.0, 0.5, 0.5]);
+
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["scenario"], "circle");
+    assert_eq!(metrics["controller"], "mpc-hinf");
+    assert_eq!(metrics["termination"]["kind"], "completed");
+    assert_eq!(metrics["duration_s"], 2.0);
+    for table in ["ise", "iae", "rmse", "final_max_error"] {
+        for k in ["x", "y", "z", "phi", "theta", "psi"] {
+            assert!(metrics[table][k].is_number(), "{table}.{k}");
+        }
+    }
+    for k in ["thrust", "tau_phi", "tau_theta", "tau_psi"] {
+        assert!(metrics["iadu"][k].is_number());
+    }
+    for k in [
+        "actuator_saturation_fraction",
+        "thrust_limit_fraction",
+        "tilt_limit_fraction",
+    ] {
+        assert!(metrics[k].is_number());
+    }
+    for part in ["position", "attitude"] {
+        assert!(metrics["control_time_us"][part]["median"].as_f64().unwrap() > 0.0);
+        assert!(metrics["control_time_us"][part]["p99"].is_number());
+    }
+
+    // scenario.toml repeats the run exactly.
+    let again = temp_dir("again");
+    let o = quadctl(&[
+        "run",
+        out.join("scenario.toml").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(out.join("trace.csv")).unwrap(),
+        std::fs::read(again.join("trace.csv")).unwrap()
+    );
+    let resolved = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(resolved.contains("duration_s = 2.0") && resolved.contains("[controller.esspc.xy]"));
+}
+
+#[test]
+fn log_every_thins_the_trace_but_keeps_the_last_row() {
+    let out = temp_dir("thin");
+    let o = quadctl(&[
+        "run",
+        "circle",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=1.0",
+        "--set",
+        "simulation.log_every=300",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = read_trace(&out);
+    let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(t, vec![0.0, 0.3, 0.6, 0.9, 1.0]);
+}
+
+#[test]
+fn a_diverged_run_exits_1_and_still_writes_its_files() {
+    let out = temp_dir("diverged");
+    // A 1 N thrust cannot hold a 0.74 kg vehicle: it falls away from the path.
+    let o = quadctl(&[
+        "run",
+        "circle",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "plant.thrust_max_n=1.0",
+        "--set",
+        "termination.max_position_error_m=3.0",
+    ]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("diverged (position)"), "{}", stderr(&o));
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["termination"]["kind"], "diverged");
+    assert_eq!(metrics["termination"]["reason"], "position");
+    let t = metrics["termination"]["t_s"].as_f64().unwrap();
+    let (_, rows) = read_trace(&out);
+    assert_eq!(rows.last().unwrap()[0], t);
+}
+
+/// (file text or None for the built-in circle, --set values, the text the message must hold).
+fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
+    let base = "name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"circle\"\n";
+    let file = |extra: &str| Some(format!("{base}{extra}"));
+    vec![
+        (
+            file("[plant]\nmass_scale = -1.0\n"),
+            vec![],
+            "plant.mass_scale: must be > 0",
+        ),
+        (
+            file("[vehicle]\nmass_kg = 0.0\n"),
+            vec![],
+            "vehicle.mass_kg: must be > 0",
+        ),
+        (
+            file("[controller.esspc.height]\nhorizon = 0\ncontrol_horizon = 0\n"),
+            vec![],
+            "controller.esspc.height.horizon: must be >= 1",
+        ),
+        (
+            file("[timing]\nposition_step_s = 0.0333\n"),
+            vec![],
+            "timing.position_step_s",
+        ),
+        (
+            file("[controller.hinf]\nw1 = nan\n"),
+            vec![],
+            "controller.hinf.w1: must be a finite number",
+        ),
+        (
+            file("[controller]\nkind = \"pid\"\n"),
+            vec![],
+            "controller.kind: unknown variant `pid`",
+        ),
+        (
+            file("[plant]\nmass = 1.0\n"),
+            vec![],
+            "plant.mass: unknown field `mass`",
+        ),
+        (
+            file("[initial]\neuler_rad = [0.0, 1.6, 0.0]\n"),
+            vec![],
+            "initial.euler_rad[1]: must be in (-pi/2, pi/2)",
+        ),
+        (
+            file("[controller]\ntilt_max_rad = 1.6\n"),
+            vec![],
+            "controller.tilt_max_rad",
+        ),
+        (
+            Some("name = \"x\"\nduration_s = 1.0\n[path\n".into()),
+            vec![],
+            "line 3, column",
+        ),
+        (
+            Some("name = \"x\"\n[path]\nkind = \"circle\"\n".into()),
+            vec![],
+            "duration_s: is required",
+        ),
+        (
+            None,
+            vec!["controller.hinf.w9=1"],
+            "controller.hinf.w9: unknown field",
+        ),
+        (
+            None,
+            vec!["plant.mass_scale=nope"],
+            "plant.mass_scale: invalid type",
+        ),
+        (
+            None,
+            vec!["disturbance[0].start_s=5.0005"],
+            "disturbance[0].start_s",
+        ),
+        (None, vec!["disturbance[7].value=1"], "out of range"),
+        (
+            None,
+            vec!["controller.esspc.xy.control_horizon=11"],
+            "controller.esspc.xy.control_horizon: must be <= controller.esspc.xy.horizon",
+        ),
+        (
+            None,
+            vec!["plant.cross_inertia_kg_m2=[0.01, 0.0, 0.0]"],
+            "plant.cross_inertia_kg_m2",
+        ),
+        (None, vec!["noequals"], "expected KEY=VALUE"),
+    ]
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message_naming_file_key_and_rule() {
+    let dir = temp_dir("bad");
+    for (i, (text, sets, want)) in bad_inputs().into_iter().enumerate() {
+        let file = dir.join(format!("bad{i}.toml"));
+        let mut args = vec!["validate".to_string()];
+        match &text {
+            Some(t) => {
+                std::fs::write(&file, t).unwrap();
+                args.push(file.to_str().unwrap().to_string());
+            }
+            None => args.push("circle".into()),
+        }
+        for s in sets {
+            args.push("--set".into());
+            args.push(s.into());
+        }
+        let argv: Vec<&str> = args.iter().map(String::as_str).collect();
+        let o = quadctl(&argv);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "case {i}: {err}");
+        assert!(err.contains(want), "case {i}: want `{want}` in: {err}");
+        assert!(!err.contains("panicked"), "case {i}: {err}");
+        if text.is_some() && !want.starts_with("expected") {
+            assert!(
+                err.contains(&format!("bad{i}.toml")),
+                "case {i}: the file is named: {err}"
+            );
+        }
+    }
+}
+
+#[test]
+fn unreadable_and_non_utf8_files_are_refused() {
+    let dir = temp_dir("unreadable");
+    let bin = dir.join("bin.toml");
+    std::fs::write(&bin, [0xff, 0xfe, 0x00]).unwrap();
+    for (arg, want) in [
+        (bin.to_str().unwrap().to_string(), "not valid UTF-8"),
+        (
+            dir.join("missing.toml").to_str().unwrap().to_string(),
+            "cannot read",
+        ),
+        ("no-such-scenario".to_string(), "no built-in scenario"),
+    ] {
+        let o = quadctl(&["run", &arg, "--out", dir.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains(want), "{}", stderr(&o));
+    }
+    let o = quadctl(&["run"]);
+    assert_eq!(o.status.code(), Some(2), "usage error");
+}
+
+#[test]
+fn scenarios_and_show_list_and_print_the_built_ins() {
+    let o = quadctl(&["scenarios"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("circle") && text.contains("stretches"));
+    let o = quadctl(&["show", "stretches"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("[[path.piece]]"));
+    assert_eq!(quadctl(&["show", "nope"]).status.code(), Some(2));
+}

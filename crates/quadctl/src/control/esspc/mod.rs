@@ -1,0 +1,273 @@
+//! E-SSPC: state-space predictive control on the linearised error model (paper §5, S13–S19).
+//!
+//! | code | paper | meaning | unit |
+//! | --- | --- | --- | --- |
+//! | `sigma` | σx, σy, σz | integrals of the position errors | m·s |
+//! | `height` | height E-SSPC, paper (35) | x_z = [z̃, ż̃, σz], ũ_z = U1 − U1r | –, N |
+//! | `x_axis`, `y_axis` | x–y E-SSPC, paper (36)–(37) | x_xy = [x̃, ẋ̃, σx, ỹ, ẏ̃, σy], ũ = ū − ūr | – |
+//! | `thrust` | U1 | commanded thrust, clamped by the controller | N |
+//! | `u_bar` | ū = [ūx, ūy] | desired horizontal thrust direction | – |
+//!
+//! One outer sample (S19), in order: the height move gives U1 = clamp(U1r + ũ_z*, limits); the
+//! x–y moves, with B_xy evaluated at that U1, give ū = ūr + ũ_xy*; ū is tilt-limited and
+//! inverted with the measured ψ to (φc, θc); ψc = ψr. Then each σ ← σ + Δt · (its error).
+//!
+//! The x–y model is block-diagonal and Q, R are diagonal, so the 6-state problem splits exactly
+//! into two 3-state axes; with equal tunings (the default) both axes share one factorisation.
+
+pub mod axis;
+pub mod dare;
+pub mod prediction;
+
+pub use axis::{AxisDesign, AxisMpc, Terminal};
+
+use super::inversion::tilt_command;
+use super::reference::{reference_inputs, ReferenceThrust};
+use super::{check_position_inputs, CommandLimits, PositionCommand, PositionController};
+use crate::error::{check, ConfigError, ControlError};
+use crate::model::{Measurement, VehicleParams};
+use crate::path::PathSample;
+use nalgebra::{Vector2, Vector3};
+
+const NAME: &str = "E-SSPC position";
+
+/// `[controller.esspc.height]`.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct HeightTuning {
+    /// N2z.
+    pub horizon: usize,
+    /// Nuz.
+    pub control_horizon: usize,
+    /// diag(Qz) for [z̃, ż̃, σz].
+    pub q: [f64; 3],
+    /// Rz.
+    pub r: f64,
+}
+
+impl Default for HeightTuning {
+    /// N2z = Nuz = 3, Qz = diag(1, 0.8, 10), Rz = 0.05 (paper §6).
+    fn default() -> Self {
+        Self {
+            horizon: 3,
+            control_horizon: 3,
+            q: [1.0, 0.8, 10.0],
+            r: 0.05,
+        }
+    }
+}
+
+/// `[controller.esspc.xy]`.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct XyTuning {
+    /// N2xy.
+    pub horizon: usize,
+    /// Nuxy.
+    pub control_horizon: usize,
+    /// diag(Qxy) for [x̃, ẋ̃, σx, ỹ, ẏ̃, σy].
+    pub q: [f64; 6],
+    /// diag(Rxy).
+    pub r: [f64; 2],
+}
+
+impl Default for XyTuning {
+    /// N2xy = Nuxy = 10, Qxy = diag(26, 35, 20, 26, 35, 20), Rxy = diag(75, 75) (paper §6).
+    fn default() -> Self {
+        Self {
+            horizon: 10,
+            control_horizon: 10,
+            q: [26.0, 35.0, 20.0, 26.0, 35.0, 20.0],
+            r: [75.0, 75.0],
+        }
+    }
+}
+
+/// `[controller.esspc]`.
+#[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct EsspcTuning {
+    /// Terminal weight P (S18).
+    pub terminal: Terminal,
+    /// Which U1r the trajectory generator gives (S12).
+    pub reference_thrust: ReferenceThrust,
+    /// The height loop.
+    pub height: HeightTuning,
+    /// The x–y loop.
+    pub xy: XyTuning,
+}
+
+/// The E-SSPC position controller (height + x–y), with its integrals.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Esspc {
+    vehicle: VehicleParams,
+    reference_thrust: ReferenceThrust,
+    limits: CommandLimits,
+    /// Δt [s].
+    step: f64,
+    integral_action: bool,
+    anti_windup: bool,
+    height: AxisMpc,
+    x_axis: AxisMpc,
+    /// `None`: the y axis shares the x axis's model (equal tunings).
+    y_axis: Option<AxisMpc>,
+    /// [σx, σy, σz] [m·s].
+    sigma: Vector3<f64>,
+}
+
+impl Esspc {
+    /// The controller for the design `vehicle`, updated every `step` = Δt [s].
+    pub fn new(
+        vehicle: &VehicleParams,
+        tuning: &EsspcTuning,
+        limits: &CommandLimits,
+        step: f64,
+        integral_action: bool,
+        anti_windup: bool,
+    ) -> Result<Self, ConfigError> {
+        vehicle.validate()?;
+        limits.validate()?;
+        let step = check::positive("timing.position_step_s", step)?;
+        let h = &tuning.height;
+        check::non_negative_all("controller.esspc.height.q", &h.q)?;
+        check::positive("controller.esspc.height.r", h.r)?;
+        let xy = &tuning.xy;
+        check::non_negative_all("controller.esspc.xy.q", &xy.q)?;
+        check::positive_all("controller.esspc.xy.r", &xy.r)?;
+        let height = AxisMpc::new(&AxisDesign {
+            key: "controller.esspc.height",
+            step,
+            integral: integral_action,
+            b_hover: step / vehicle.mass,
+            q: h.q,
+            r: h.r,
+            horizon: h.horizon,
+            control_horizon: h.control_horizon,
+            terminal: tuning.terminal,
+        })?;
+        let axis = |q: [f64; 3], r: f64| {
+            AxisMpc::new(&AxisDesign {
+                key: "controller.esspc.xy",
+                step,
+                integral: integral_action,
+                b_hover: step * vehicle.gravity,
+                q,
+                r,
+                horizon: xy.horizon,
+                control_horizon: xy.control_horizon,
+                terminal: tuning.terminal,
+            })
+        };
+        let q_x = [xy.q[0], xy.q[1], xy.q[2]];
+        let q_y = [xy.q[3], xy.q[4], xy.q[5]];
+        let x_axis = axis(q_x, xy.r[0])?;
+        let y_axis = if q_x == q_y && xy.r[0] == xy.r[1] {
+            None
+        } else {
+            Some(axis(q_y, xy.r[1])?)
+        };
+        Ok(Self {
+            vehicle: *vehicle,
+            reference_thrust: tuning.reference_thrust,
+            limits: *limits,
+            step,
+            integral_action,
+            anti_windup,
+            height,
+            x_axis,
+            y_axis,
+            sigma: Vector3::zeros(),
+        })
+    }
+
+    /// The height axis.
+    pub fn height(&self) -> &AxisMpc {
+        &self.height
+    }
+
+    /// The x axis (and the y axis when they share a tuning).
+    pub fn x_axis(&self) -> &AxisMpc {
+        &self.x_axis
+    }
+
+    /// The y axis.
+    pub fn y_axis(&self) -> &AxisMpc {
+        self.y_axis.as_ref().unwrap_or(&self.x_axis)
+    }
+
+    /// [σx, σy, σz] [m·s].
+    pub fn integral(&self) -> &Vector3<f64> {
+        &self.sigma
+    }
+
+    /// The x–y moves for scale β and the two axis states.
+    fn xy_moves(&mut self, beta: f64, sx: &[f64], sy: &[f64]) -> Result<[f64; 2], ControlError> {
+        match &mut self.y_axis {
+            None => self.x_axis.first_moves(beta, [sx, sy], NAME),
+            Some(y) => {
+                let [ux] = self.x_axis.first_moves(beta, [sx], NAME)?;
+                let [uy] = y.first_moves(beta, [sy], NAME)?;
+                Ok([ux, uy])
+            }
+        }
+    }
+}
+
+impl PositionController for Esspc {
+    fn reset(&mut self) {
+        self.sigma = Vector3::zeros();
+    }
+
+    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+        check_position_inputs(NAME, m, r)?;
+        let refs = reference_inputs(r, &self.vehicle, self.reference_thrust);
+        let e = m.position - r.position;
+        let e_dot = m.velocity - r.velocity;
+        let n = self.height.states();
+        let s = &self.sigma;
+
+        // 1. Height: B_z = Δt cθcφ / m e2 → β = cθcφ of the measured attitude.
+        let cos_tilt = m.eta[0].cos() * m.eta[1].cos();
+        let [u_z] = self
+            .height
+            .first_moves(cos_tilt, [&[e.z, e_dot.z, s.z][..n]], NAME)?;
+        let (thrust, thrust_limited) = self.limits.clamp_thrust(refs.thrust + u_z);
+
+        // 2. x–y: B_xy = Δt U1/m [e2 e5] → β = U1 / (m g), with the clamped U1.
+        let beta = thrust / self.vehicle.hover_thrust();
+        let [u_x, u_y] =
+            self.xy_moves(beta, &[e.x, e_dot.x, s.x][..n], &[e.y, e_dot.y, s.y][..n])?;
+        let u_bar = Vector2::new(refs.ux + u_x, refs.uy + u_y);
+
+        // 3–4. Tilt limit, inversion with the measured ψ; ψc from the path.
+        let tilt = tilt_command(u_bar, m.eta[2], self.limits.tilt_max);
+        let attitude = Vector3::new(tilt.roll, tilt.pitch, r.yaw);
+        if !(thrust.is_finite() && attitude.iter().all(|v| v.is_finite())) {
+            return Err(ControlError::NonFiniteOutput {
+                controller: NAME,
+                what: "U1 or attitude command",
+            });
+        }
+
+        // Integrals after the control of this sample (S13); anti-windup freezes an integrator
+        // whose channel hit its limit at this update (control.md §2).
+        if self.integral_action {
+            if !(self.anti_windup && thrust_limited) {
+                self.sigma.z += self.step * e.z;
+            }
+            if !(self.anti_windup && tilt.limited) {
+                self.sigma.x += self.step * e.x;
+                self.sigma.y += self.step * e.y;
+            }
+        }
+        Ok(PositionCommand {
+            thrust,
+            attitude,
+            thrust_limited,
+            tilt_limited: tilt.limited,
+        })
+    }
+}

@@ -1,0 +1,209 @@
+//! A scenario: everything one run needs, as the scenario file states it (interfaces.md
+//! "Scenario file"), and its validation into a [`Simulation`].
+//!
+//! The types derive `serde` behind the `serde` feature, with `deny_unknown_fields` and the
+//! paper's values as defaults; parsing a file is the caller's business (the CLI reads TOML).
+//! [`Scenario::build`] checks every value and returns the first [`ConfigError`], which names the
+//! dotted key and the rule.
+//!
+//! Choice where the spec is silent: a file without `[[disturbance]]` tables has **no**
+//! disturbances (the built-in scenarios list the paper's gusts explicitly, and
+//! [`paper_gusts`] gives them).
+
+pub mod disturbance;
+pub mod tables;
+
+pub use disturbance::{DisturbanceConfig, DisturbanceKind};
+pub use tables::{
+    ActuatorKind, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
+    PlantConfig, SimulationConfig, TerminationConfig, TimingConfig, VehicleConfig,
+};
+
+use crate::control::backstepping::{BacksteppingAttitude, BacksteppingPosition};
+use crate::control::{
+    AttitudeController, AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionController,
+};
+use crate::error::{check, ConfigError, Rule};
+use crate::model::{Channel, Disturbances, Plant};
+use crate::path::PathConfig;
+use crate::sim::{Simulation, Timing};
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+pub struct Scenario {
+    /// Name (required); used for output folders.
+    pub name: String,
+    /// One line of description.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub description: String,
+    /// T [s] (required), > 0, a multiple of the plant step.
+    pub duration_s: f64,
+    /// `[timing]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub timing: TimingConfig,
+    /// `[vehicle]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub vehicle: VehicleConfig,
+    /// `[plant]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub plant: PlantConfig,
+    /// `[initial]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub initial: InitialConfig,
+    /// `[path]` (required).
+    pub path: PathConfig,
+    /// `[[disturbance]]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub disturbance: Vec<DisturbanceConfig>,
+    /// `[simulation]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub simulation: SimulationConfig,
+    /// `[controller]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub controller: ControllerConfig,
+    /// `[termination]`.
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub termination: TerminationConfig,
+}
+
+/// The paper's gust schedule (scenarios.md): persistent 1 N / 1 N·m steps 5 s apart, on
+/// force_x, torque_x, force_y, torque_y, force_z, torque_z.
+pub fn paper_gusts() -> Vec<DisturbanceConfig> {
+    [
+        (Channel::ForceX, 5.0),
+        (Channel::TorqueX, 10.0),
+        (Channel::ForceY, 15.0),
+        (Channel::TorqueY, 20.0),
+        (Channel::ForceZ, 25.0),
+        (Channel::TorqueZ, 30.0),
+    ]
+    .iter()
+    .map(|&(c, t)| DisturbanceConfig::step(c, 1.0, t))
+    .collect()
+}
+
+impl Scenario {
+    /// The paper's circle (scenarios.md `circle`), as the built-in file defines it.
+    pub fn paper_circle() -> Self {
+        Self {
+            name: "circle".into(),
+            description: "Paper §6, first simulation".into(),
+            duration_s: 40.0,
+            timing: TimingConfig::default(),
+            vehicle: VehicleConfig::default(),
+            plant: PlantConfig::default(),
+            initial: InitialConfig {
+                position_m: [0.0, 0.5, 0.5],
+                euler_rad: [0.0, 0.0, 0.5],
+                ..InitialConfig::default()
+            },
+            path: PathConfig::paper_circle(),
+            disturbance: paper_gusts(),
+            simulation: SimulationConfig::default(),
+            controller: ControllerConfig::default(),
+            termination: TerminationConfig::default(),
+        }
+    }
+
+    /// The scenario with every optional key of its path and disturbances written out (what
+    /// `scenario.toml` records, so that running it repeats the run exactly).
+    pub fn resolved(&self) -> Self {
+        let mut r = self.clone();
+        r.path = self.path.resolved();
+        r.disturbance = self.disturbance.iter().map(|d| d.resolved()).collect();
+        r
+    }
+
+    /// The validated rates.
+    pub fn timing(&self) -> Result<Timing, ConfigError> {
+        Timing::new(
+            self.timing.plant_step_s,
+            self.timing.attitude_step_s,
+            self.timing.position_step_s,
+            self.duration_s,
+        )
+    }
+
+    /// Validates every value and builds the simulation.
+    pub fn build(&self) -> Result<Simulation, ConfigError> {
+        if self.name.trim().is_empty() {
+            return Err(ConfigError::new(
+                "name",
+                Rule::Other("must not be empty".into()),
+            ));
+        }
+        check::positive("duration_s", self.duration_s)?;
+        let timing = self.timing()?;
+        let h = timing.plant_step();
+        let vehicle = self.vehicle.params()?;
+        let plant = Plant::new(self.plant.params(&vehicle)?);
+        let actuator = self.plant.actuator()?;
+        let initial = self.initial.state()?;
+        let path = self.path.build(h)?;
+        let disturbances = Disturbances::new(
+            self.disturbance
+                .iter()
+                .enumerate()
+                .map(|(i, d)| d.build(i, h))
+                .collect::<Result<_, _>>()?,
+        );
+        self.simulation.validate()?;
+        let limits = self.termination.limits()?;
+
+        let c = &self.controller;
+        let command_limits = c.limits()?;
+        let (dt, h_att) = (timing.position_step(), timing.attitude_step());
+        let (integral, anti_windup) = (c.integral_action, c.anti_windup);
+        let (position, attitude): (Box<dyn PositionController>, Box<dyn AttitudeController>) =
+            match c.kind {
+                ControllerKind::MpcHinf => (
+                    Box::new(Esspc::new(
+                        &vehicle,
+                        &c.esspc,
+                        &command_limits,
+                        dt,
+                        integral,
+                        anti_windup,
+                    )?),
+                    Box::new(HinfAttitude::new(
+                        &vehicle,
+                        &c.hinf,
+                        h_att,
+                        integral,
+                        anti_windup,
+                    )?),
+                ),
+                ControllerKind::Backstepping => (
+                    Box::new(BacksteppingPosition::new(
+                        &vehicle,
+                        &c.backstepping,
+                        &command_limits,
+                        dt,
+                        integral,
+                        anti_windup,
+                    )?),
+                    Box::new(BacksteppingAttitude::new(
+                        &vehicle,
+                        &c.backstepping,
+                        h_att,
+                        integral,
+                        anti_windup,
+                    )?),
+                ),
+            };
+        let filter = AttitudeFilter::new(c.filter.kind(), h_att)?;
+        Ok(Simulation {
+            timing,
+            plant,
+            actuator,
+            disturbances,
+            path,
+            controller: Cascade::new(position, filter, attitude),
+            initial,
+            limits,
+            measure_control_time: true,
+        })
+    }
+}

@@ -1,0 +1,196 @@
+//! The integral backstepping baseline (S23): reference vectors, the gain matching of
+//! control.md §5, and equality of its hover feedback with the cascade's.
+
+mod common;
+use common::*;
+use nalgebra::Vector3;
+use quadctl::control::backstepping::{
+    gain_match, AxisGains, BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
+};
+use quadctl::control::{
+    AttitudeController, AttitudeInput, AttitudeReference, CommandLimits, Esspc, EsspcTuning,
+    HinfGains, HinfTuning, PositionController,
+};
+use quadctl::model::{EulerTrig, Measurement, VehicleParams};
+use quadctl::path::PathSample;
+
+#[test]
+fn attitude_law_matches_reference_vectors() {
+    let data = vectors("control.json");
+    let b = &data["backstepping_attitude"];
+    let g = |k: &str| {
+        let a = b["gains"][k].as_array().unwrap();
+        [f(&a[0]), f(&a[1]), f(&a[2])]
+    };
+    let gains = BacksteppingGains {
+        phi: g("phi"),
+        theta: g("theta"),
+        psi: g("psi"),
+        ..BacksteppingGains::default()
+    };
+    let cases = b["cases"].as_array().unwrap();
+    assert!(!cases.is_empty());
+    for (n, c) in cases.iter().enumerate() {
+        let mut ctl =
+            BacksteppingAttitude::new(&VehicleParams::paper(), &gains, 0.001, true, false).unwrap();
+        ctl.set_integral(vec3(&c["chi"]));
+        let tau = ctl
+            .update(&AttitudeInput {
+                eta: vec3(&c["eta"]),
+                eta_dot: vec3(&c["eta_dot"]),
+                reference: AttitudeReference {
+                    eta: vec3(&c["eta_d"]),
+                    eta_dot: vec3(&c["eta_d_dot"]),
+                    eta_ddot: vec3(&c["eta_d_ddot"]),
+                },
+                torque_saturated: [false; 3],
+            })
+            .unwrap();
+        let d = max_rel_diff(tau.as_slice(), vec3(&c["tau_eta"]).as_slice(), 1e-3);
+        assert!(d < 1e-9, "case {n}: tau differs by {d:e}");
+    }
+}
+
+/// The cascade's hover feedback per axis: attitude (K_P, K_D, K_I) of (S22); x, y: g · K_xy;
+/// z: K_z / m (control.md §5).
+fn cascade_feedback() -> [[f64; 3]; 6] {
+    let v = VehicleParams::paper();
+    let esspc = Esspc::new(
+        &v,
+        &EsspcTuning::default(),
+        &CommandLimits::default(),
+        0.05,
+        true,
+        false,
+    )
+    .unwrap();
+    let kxy = esspc.x_axis().hover_gain();
+    let kz = esspc.height().hover_gain();
+    let terms = v
+        .rotational_model()
+        .terms(&EulerTrig::new(&Vector3::zeros()), &Vector3::zeros());
+    let k = HinfGains::new(&HinfTuning::default(), true)
+        .unwrap()
+        .feedback_matrices(&terms)
+        .unwrap();
+    let xy = [v.gravity * kxy[0], v.gravity * kxy[1], v.gravity * kxy[2]];
+    let z = [kz[0] / v.mass, kz[1] / v.mass, kz[2] / v.mass];
+    let att = |i: usize| [k.k_p[(i, i)], k.k_d[(i, i)], k.k_i[(i, i)]];
+    [xy, xy, z, att(0), att(1), att(2)]
+}
+
+#[test]
+fn gain_matching_reproduces_the_tabled_defaults() {
+    let table = BacksteppingGains::default();
+    let tabled = [table.x, table.y, table.z, table.phi, table.theta, table.psi];
+    for (axis, (target, row)) in cascade_feedback().iter().zip(tabled).enumerate() {
+        let g = gain_match(target[0], target[1], target[2]).unwrap();
+        // The table prints 4 decimals, and was computed from the E-SSPC gains as printed in
+        // control.md (5 decimals): together a few 1e-5 relative.
+        for (got, want) in [g.c1, g.c2, g.lambda].iter().zip(row) {
+            assert!(
+                (got - want).abs() < 3e-5 * want.abs().max(1.0),
+                "axis {axis}: {got} vs {want}"
+            );
+        }
+        // The matched gains give the feedback exactly; the tabled ones to their rounding.
+        let exact = g.feedback();
+        let rounded = AxisGains {
+            c1: row[0],
+            c2: row[1],
+            lambda: row[2],
+        }
+        .feedback();
+        for i in 0..3 {
+            assert!((exact[i] - target[i]).abs() < 1e-9 * target[i].abs());
+            assert!(
+                (rounded[i] - target[i]).abs() < 2e-3 * target[i].abs(),
+                "axis {axis} k{i}"
+            );
+        }
+    }
+}
+
+#[test]
+fn backstepping_hover_feedback_equals_the_cascade() {
+    let v = VehicleParams::paper();
+    let limits = CommandLimits::default();
+    let mut bs = BacksteppingPosition::new(
+        &v,
+        &BacksteppingGains::default(),
+        &limits,
+        0.05,
+        true,
+        false,
+    )
+    .unwrap();
+    let mut mpc = Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
+    let hover = PathSample {
+        position: Vector3::new(0.0, 0.0, 1.0),
+        velocity: Vector3::zeros(),
+        acceleration: Vector3::zeros(),
+        yaw: 0.0,
+    };
+    // Small errors, so that the linear feedback dominates.
+    let m = Measurement {
+        position: Vector3::new(1e-4, -2e-4, 1.0 + 1.5e-4),
+        velocity: Vector3::new(-1e-4, 3e-4, 2e-4),
+        eta: Vector3::zeros(),
+        eta_dot: Vector3::zeros(),
+    };
+    let a = bs.update(&m, &hover).unwrap();
+    let b = mpc.update(&m, &hover).unwrap();
+    let du_bs = a.thrust - v.hover_thrust();
+    let du_mpc = b.thrust - v.hover_thrust();
+    assert!(
+        (du_bs - du_mpc).abs() < 1e-3 * du_mpc.abs(),
+        "{du_bs} vs {du_mpc}"
+    );
+    for i in 0..2 {
+        let (x, y) = (a.attitude[i], b.attitude[i]);
+        assert!((x - y).abs() < 2e-3 * y.abs(), "angle {i}: {x} vs {y}");
+    }
+
+    // Attitude: at hover the law is τ = I (K_P e + K_D ė) for e = ηd − η.
+    let mut att =
+        BacksteppingAttitude::new(&v, &BacksteppingGains::default(), 0.001, true, false).unwrap();
+    let e = Vector3::new(1e-3, -2e-3, 1.5e-3);
+    let tau = att
+        .update(&AttitudeInput {
+            eta: -e,
+            eta_dot: Vector3::zeros(),
+            reference: AttitudeReference::constant(Vector3::zeros()),
+            torque_saturated: [false; 3],
+        })
+        .unwrap();
+    let fb = cascade_feedback();
+    for i in 0..3 {
+        let want = v.inertia[i] * fb[3 + i][0] * e[i];
+        assert!(
+            (tau[i] - want).abs() < 2e-3 * want.abs(),
+            "τ{i}: {} vs {want}",
+            tau[i]
+        );
+    }
+}
+
+#[test]
+fn integral_action_off_sets_lambda_to_zero_and_bad_gains_are_rejected() {
+    let v = VehicleParams::paper();
+    let mut att =
+        BacksteppingAttitude::new(&v, &BacksteppingGains::default(), 0.001, false, false).unwrap();
+    let input = AttitudeInput {
+        eta: Vector3::new(0.1, 0.0, 0.0),
+        eta_dot: Vector3::zeros(),
+        reference: AttitudeReference::constant(Vector3::zeros()),
+        torque_saturated: [false; 3],
+    };
+    att.update(&input).unwrap();
+    assert_eq!(*att.integral(), Vector3::zeros());
+    let bad = BacksteppingGains {
+        theta: [0.0, 1.0, 1.0],
+        ..BacksteppingGains::default()
+    };
+    let e = BacksteppingAttitude::new(&v, &bad, 0.001, true, false).unwrap_err();
+    assert_eq!(e.key, "controller.backstepping.theta[0]");
+}

@@ -1,0 +1,100 @@
+//! The whole cascade on the paper's circle (scenarios.md `circle`), and hover.
+
+use quadctl::scenario::{ControllerKind, Scenario};
+use quadctl::sim::RunOutput;
+
+/// Paper §6: "null steady-state error"; we ask for 5 mm and 2 mrad once the last gust (30 s)
+/// has settled.
+const POSITION_TOL_M: f64 = 5e-3;
+const ATTITUDE_TOL_RAD: f64 = 2e-3;
+
+fn circle(scale: f64, integral: bool, kind: ControllerKind) -> RunOutput {
+    let mut s = Scenario::paper_circle();
+    s.plant.mass_scale = scale;
+    s.plant.inertia_scale = scale;
+    s.controller.integral_action = integral;
+    s.controller.kind = kind;
+    let out = s.build().unwrap().run();
+    assert!(out.termination.is_completed(), "{}", out.termination);
+    out
+}
+
+/// Largest |position error| and |attitude error| over t ∈ [36, 40] s.
+fn steady_errors(out: &RunOutput) -> (f64, f64) {
+    out.trace
+        .rows
+        .iter()
+        .filter(|r| r.t >= 36.0)
+        .fold((0.0, 0.0), |(p, a), r| {
+            (
+                p.max(r.position_error().amax()),
+                a.max(r.attitude_error().amax()),
+            )
+        })
+}
+
+#[test]
+fn circle_with_integral_action_has_null_steady_error_for_every_parameter_set() {
+    for scale in [0.7, 1.0, 1.3] {
+        let (p, a) = steady_errors(&circle(scale, true, ControllerKind::MpcHinf));
+        assert!(p < POSITION_TOL_M, "scale {scale}: position error {p:e} m");
+        assert!(
+            a < ATTITUDE_TOL_RAD,
+            "scale {scale}: attitude error {a:e} rad"
+        );
+    }
+}
+
+#[test]
+fn circle_without_integral_action_never_returns_to_the_path() {
+    let (p, _) = steady_errors(&circle(1.0, false, ControllerKind::MpcHinf));
+    assert!(
+        p > 0.05,
+        "position error {p} m: the vehicle should stay off the path"
+    );
+}
+
+#[test]
+fn backstepping_tracks_the_circle_with_null_steady_error() {
+    let (p, a) = steady_errors(&circle(1.0, true, ControllerKind::Backstepping));
+    assert!(p < POSITION_TOL_M, "position error {p:e} m");
+    assert!(a < ATTITUDE_TOL_RAD, "attitude error {a:e} rad");
+}
+
+#[test]
+fn hover_holds_with_both_controllers() {
+    for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
+        let mut s = Scenario::paper_circle();
+        // A circle of radius 0 and no height change is a hover reference.
+        s.path.radius_m = Some(0.0);
+        s.path.z_amplitude_m = Some(0.0);
+        s.path.z_mean_m = Some(1.0);
+        s.initial.position_m = [0.0, 0.0, 1.0];
+        s.initial.euler_rad = [0.0, 0.0, 0.0];
+        s.plant.cross_inertia_kg_m2 = [0.0; 3];
+        s.disturbance.clear();
+        s.duration_s = 5.0;
+        let out = s.build().unwrap().run();
+        assert!(out.termination.is_completed());
+        for r in &out.trace.rows {
+            assert!(
+                r.position_error().amax() < 1e-12,
+                "{kind:?} t = {}: {}",
+                r.t,
+                r.position_error()
+            );
+            assert!(r.eta.amax() < 1e-12);
+        }
+    }
+}
+
+#[test]
+fn a_run_is_bit_identical_when_repeated() {
+    let s = Scenario::paper_circle();
+    let mut sim = s.build().unwrap();
+    let a = sim.run();
+    let b = sim.run();
+    let c = s.build().unwrap().run();
+    assert_eq!(a.trace, b.trace);
+    assert_eq!(a.trace, c.trace);
+}

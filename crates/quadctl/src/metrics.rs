@@ -178,8 +178,13 @@ pub fn compute(trace: &Trace, times: &ControlTimes) -> Metrics {
     let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
         return m;
     };
-    let t_end = last.t;
-    m.duration_s = t_end - first.t;
+    m.duration_s = last.t - first.t;
+    // The final window [T − 4 s, T] decided on step counts, not floats (simulation.md).
+    let window_steps = if trace.plant_step > 0.0 {
+        (FINAL_WINDOW_S / trace.plant_step).round() as u64
+    } else {
+        0
+    };
     let mut ise = [0.0; 6];
     let mut iae = [0.0; 6];
     let mut iadu = [0.0; 4];
@@ -201,7 +206,7 @@ pub fn compute(trace: &Trace, times: &ControlTimes) -> Metrics {
             }
             prev_u = u;
         }
-        if row.t >= t_end - FINAL_WINDOW_S {
+        if row.step + window_steps >= last.step {
             for i in 0..6 {
                 final_max[i] = final_max[i].max(e[i].abs());
             }
@@ -226,8 +231,13 @@ pub fn compute(trace: &Trace, times: &ControlTimes) -> Metrics {
         tau_theta: iadu[2],
         tau_psi: iadu[3],
     };
-    // Plant steps are the rows followed by an integration step: all but the last row.
-    let steps = &rows[..rows.len() - 1];
+    // Plant steps are the rows followed by an integration step: every row used if the trace was
+    // cut at a non-finite row (all of them were integrated), else all but the last row.
+    let steps = if rows.len() < trace.rows.len() {
+        rows
+    } else {
+        &rows[..rows.len() - 1]
+    };
     if !steps.is_empty() {
         m.actuator_saturation_fraction =
             steps.iter().filter(|r| r.actuator_saturated).count() as f64 / steps.len() as f64;

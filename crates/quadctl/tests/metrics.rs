@@ -30,16 +30,25 @@ fn row(k: u64, t: f64, ex: f64, ephi: f64, u1: f64, tau_phi: f64) -> TraceRow {
 
 #[test]
 fn metrics_equal_hand_computed_values() {
-    // Rows at t = 0, 1, 2, 3, 4.5 s (uneven spacing on purpose).
+    // Rows at t = 0, 1, 2, 3, 4.5 s (uneven spacing on purpose): plant step 0.5 s, rows at
+    // steps 0, 2, 4, 6, 9.
     let ts = [0.0, 1.0, 2.0, 3.0, 4.5];
+    let steps = [0, 2, 4, 6, 9];
     let ex = [0.0, 1.0, -1.0, 2.0, 0.0];
     let ephi = [0.1, 0.1, 0.1, 0.1, 0.1];
     let u1 = [7.0, 7.0, 8.0, 6.0, 6.0];
     let tau = [0.0, 0.5, 0.5, -0.5, 0.0];
     let rows = (0..5)
-        .map(|k| row(k as u64, ts[k], ex[k], ephi[k], u1[k], tau[k]))
+        .map(|k| {
+            let mut r = row(k as u64, ts[k], ex[k], ephi[k], u1[k], tau[k]);
+            r.step = steps[k];
+            r
+        })
         .collect();
-    let trace = Trace { rows };
+    let trace = Trace {
+        rows,
+        plant_step: 0.5,
+    };
     let times = ControlTimes {
         position_us: vec![3.0, 1.0, 2.0],
         attitude_us: vec![0.5; 10],
@@ -76,10 +85,18 @@ fn a_diverged_trace_uses_the_rows_before_its_first_non_finite_value() {
         .map(|k| row(k, k as f64, 1.0, 0.0, 7.0, 0.0))
         .collect();
     rows[3].torque_cmd.x = f64::NAN;
-    let m = compute(&Trace { rows }, &ControlTimes::default());
+    let m = compute(
+        &Trace {
+            rows,
+            plant_step: 1.0,
+        },
+        &ControlTimes::default(),
+    );
     // Rows 0–2 used: T = 2 s, ISE x = 2.
     assert_eq!(m.duration_s, 2.0);
     assert_eq!(m.ise.x, 2.0);
+    // All three rows used were integrated (the cut row is the fourth): 1 saturated of 3.
+    assert!((m.actuator_saturation_fraction - 1.0 / 3.0).abs() < 1e-15);
     assert!(m.iadu.tau_phi.is_finite());
 }
 

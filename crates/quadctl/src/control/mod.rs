@@ -82,10 +82,14 @@ impl CommandLimits {
         Ok(())
     }
 
-    /// U1 clamped to the limits, and whether the clamp was active (S19 step 1). `f64::clamp`
-    /// propagates a NaN instead of turning it into a limit.
+    /// U1 clamped to the limits, and whether the clamp was active (S19 step 1). A non-finite
+    /// thrust becomes NaN, never a limit value (`f64::clamp` would turn +∞ into the maximum),
+    /// so it reaches the `non_finite` check.
     #[inline]
     pub fn clamp_thrust(&self, thrust: f64) -> (f64, bool) {
+        if !thrust.is_finite() {
+            return (f64::NAN, false);
+        }
         (
             thrust.clamp(self.thrust_min, self.thrust_max),
             thrust < self.thrust_min || thrust > self.thrust_max,

@@ -90,10 +90,13 @@ impl ActuatorLimits {
     }
 
     /// (S9): τ_b,cmd = W(η)⁻ᵀ τ_ηa, then U1 and each τ_b,i clamped. `trig` is of the measured η
-    /// of this step. `f64::clamp` propagates NaN, so a NaN command reaches the plant's
-    /// non-finite check instead of becoming a limit value.
+    /// of this step. A non-finite command is applied as NaN, never as a limit value
+    /// (`f64::clamp` keeps NaN but would turn ±∞ into a limit), so it reaches the simulator's
+    /// non-finite check.
     pub fn apply(&self, trig: &EulerTrig, thrust: f64, torque_eta: &Vector3<f64>) -> AppliedInput {
-        let torque_cmd = body_from_generalized_torque(trig, torque_eta);
+        let finite_or_nan = |v: f64| if v.is_finite() { v } else { f64::NAN };
+        let thrust = finite_or_nan(thrust);
+        let torque_cmd = body_from_generalized_torque(trig, torque_eta).map(finite_or_nan);
         let mut saturation = Saturation {
             thrust: thrust < self.thrust_min || thrust > self.thrust_max,
             torque: [false; 3],

@@ -156,43 +156,32 @@ impl Scenario {
         let command_limits = c.limits()?;
         let (dt, h_att) = (timing.position_step(), timing.attitude_step());
         let (integral, anti_windup) = (c.integral_action, c.anti_windup);
+        // Both cascades are built, so that every key is validated whichever one runs.
+        let esspc = Esspc::new(
+            &vehicle,
+            &c.esspc,
+            &command_limits,
+            dt,
+            integral,
+            anti_windup,
+        )?;
+        let hinf = HinfAttitude::new(&vehicle, &c.hinf, h_att, integral, anti_windup)?;
+        let bs_position = BacksteppingPosition::new(
+            &vehicle,
+            &c.backstepping,
+            &command_limits,
+            dt,
+            integral,
+            anti_windup,
+        )?;
+        let bs_attitude =
+            BacksteppingAttitude::new(&vehicle, &c.backstepping, h_att, integral, anti_windup)?;
         let (position, attitude): (Box<dyn PositionController>, Box<dyn AttitudeController>) =
             match c.kind {
-                ControllerKind::MpcHinf => (
-                    Box::new(Esspc::new(
-                        &vehicle,
-                        &c.esspc,
-                        &command_limits,
-                        dt,
-                        integral,
-                        anti_windup,
-                    )?),
-                    Box::new(HinfAttitude::new(
-                        &vehicle,
-                        &c.hinf,
-                        h_att,
-                        integral,
-                        anti_windup,
-                    )?),
-                ),
-                ControllerKind::Backstepping => (
-                    Box::new(BacksteppingPosition::new(
-                        &vehicle,
-                        &c.backstepping,
-                        &command_limits,
-                        dt,
-                        integral,
-                        anti_windup,
-                    )?),
-                    Box::new(BacksteppingAttitude::new(
-                        &vehicle,
-                        &c.backstepping,
-                        h_att,
-                        integral,
-                        anti_windup,
-                    )?),
-                ),
+                ControllerKind::MpcHinf => (Box::new(esspc), Box::new(hinf)),
+                ControllerKind::Backstepping => (Box::new(bs_position), Box::new(bs_attitude)),
             };
+        check::positive("controller.filter.omega_rad_s", c.filter.omega_rad_s)?;
         let filter = AttitudeFilter::new(c.filter.kind(), h_att)?;
         Ok(Simulation {
             timing,

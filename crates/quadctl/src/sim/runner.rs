@@ -83,7 +83,10 @@ impl Simulation {
         let timing = self.timing;
         let h = timing.plant_step();
         let n = timing.steps;
-        let mut rows = Vec::with_capacity(n as usize + 1);
+        // Reserve the whole trace up front so the loop never reallocates; if the allocator
+        // refuses (a very long run), grow as needed instead of aborting.
+        let mut rows = Vec::new();
+        let _ = rows.try_reserve_exact(n as usize + 1);
         let mut times = ControlTimes::default();
         if self.measure_control_time {
             times
@@ -133,7 +136,8 @@ impl Simulation {
                     times.position_us.push(s.elapsed().as_secs_f64() * 1e6);
                 }
             }
-            if failure.is_none() && k % timing.attitude_every == 0 {
+            let attitude_update = k % timing.attitude_every == 0;
+            if failure.is_none() && attitude_update {
                 let start = self.measure_control_time.then(Instant::now);
                 let (reference, result) = self.controller.attitude_update(
                     &m,
@@ -156,9 +160,16 @@ impl Simulation {
             let finite = held.position.thrust.is_finite()
                 && held.position.attitude.iter().all(|v| v.is_finite())
                 && held.torque.iter().all(|v| v.is_finite());
-            held.applied =
-                self.actuator
-                    .apply(&EulerTrig::new(&m.eta), held.position.thrust, &held.torque);
+            // (S9): mapped with the W of this step's η and clamped at an inner update, then held
+            // (zero-order hold) until the next one. Every position update is also an inner
+            // update (Δt is a multiple of h_att), so a new U1 is applied at once.
+            if attitude_update || failure.is_some() {
+                held.applied = self.actuator.apply(
+                    &EulerTrig::new(&m.eta),
+                    held.position.thrust,
+                    &held.torque,
+                );
+            }
             rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
             if failure.is_some() || !finite {
                 let detail = failure.unwrap_or_else(|| {
@@ -216,7 +227,10 @@ impl Simulation {
         termination: Termination,
     ) -> RunOutput {
         RunOutput {
-            trace: Trace { rows },
+            trace: Trace {
+                rows,
+                plant_step: self.timing.plant_step(),
+            },
             termination,
             control_times,
             timing: self.timing,
@@ -271,8 +285,11 @@ fn row(
     held: &Held,
     position_update: bool,
 ) -> TraceRow {
+    // Logged ψ references are wrapped to (−π, π] (simulation.md).
     let mut eta_ref = held.reference.eta;
     eta_ref[2] = wrap_angle(eta_ref[2]);
+    let mut eta_cmd = held.position.attitude;
+    eta_cmd[2] = wrap_angle(eta_cmd[2]);
     TraceRow {
         step: k,
         t,
@@ -287,7 +304,7 @@ fn row(
         torque_cmd: held.torque,
         thrust: held.applied.thrust,
         torque_body: held.applied.torque_body,
-        eta_cmd: held.position.attitude,
+        eta_cmd,
         actuator_saturated: held.applied.saturation.any(),
         position_update,
         thrust_limited: position_update && held.position.thrust_limited,

@@ -3,6 +3,9 @@
 use crate::error::{check, ConfigError, Rule};
 use crate::grid;
 
+/// Most plant steps in one run: the trace (≈ 300 B a row) stays within a few GB.
+pub const MAX_STEPS: u64 = 10_000_000;
+
 /// h, h_att = attitude_every · h, Δt = position_every · h, T = steps · h.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Timing {
@@ -66,11 +69,12 @@ impl Timing {
                 Rule::Other(format!("must be at least one plant step ({h} s)")),
             ));
         }
-        if steps > 2_000_000_000 {
+        if steps > MAX_STEPS {
             return Err(ConfigError::new(
                 "duration_s",
                 Rule::Other(format!(
-                    "{duration_s} s at a plant step of {h} s is {steps} steps; the limit is 2e9"
+                    "{duration_s} s at a plant step of {h} s is {steps} steps; the limit is \
+                     {MAX_STEPS} (the trace is kept in memory, about 300 bytes per step)"
                 )),
             ));
         }

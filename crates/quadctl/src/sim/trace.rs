@@ -79,4 +79,6 @@ impl TraceRow {
 pub struct Trace {
     /// The rows in time order.
     pub rows: Vec<TraceRow>,
+    /// The plant step h of the rows [s].
+    pub plant_step: f64,
 }

@@ -5,6 +5,9 @@
 mod builtin;
 mod load;
 mod output;
+mod paper;
+mod plot;
+mod report;
 mod run;
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -45,6 +48,18 @@ enum Command {
         out: Option<PathBuf>,
         /// Override any scenario key by its dotted path, e.g. --set plant.mass_scale=1.3
         /// (the value is parsed as TOML; a bare word is a string).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Also draw the run's figures (SVG and PNG) into the output folder.
+        #[arg(long)]
+        plot: bool,
+    },
+    /// Reproduce paper §6: every run of the grid, the figures and the report.
+    Paper {
+        /// Output folder (default out/paper).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Overrides applied to every run of the grid (e.g. --set duration_s=10 for a quick look).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
@@ -99,11 +114,13 @@ fn execute(cli: Cli) -> Result<(), Failure> {
             controller,
             out,
             mut sets,
+            plot,
         } => {
             sets.extend(controller_set(controller));
             let s = load::load(&scenario, &sets)?;
-            run::run_and_write(&s, out)
+            run::run_and_write(&s, out, plot)
         }
+        Command::Paper { out, sets } => paper::paper(out, &sets),
         Command::Scenarios => {
             for (name, text) in builtin::BUILTIN {
                 let description = text

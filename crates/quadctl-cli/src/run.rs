@@ -1,6 +1,7 @@
 //! `quadctl run`: one scenario, its files, a short summary.
 
 use crate::output;
+use crate::plot;
 use crate::Failure;
 use quadctl::metrics;
 use quadctl::scenario::Scenario;
@@ -22,15 +23,47 @@ pub fn default_out(s: &Scenario) -> PathBuf {
     Path::new("out").join(format!("{}-{}", s.name, s.controller.kind.name()))
 }
 
+/// The gust onsets of a scenario [s], sorted, without repeats (the figures mark them).
+pub fn gust_onsets(s: &Scenario) -> Vec<f64> {
+    let mut t: Vec<f64> = s
+        .disturbance
+        .iter()
+        .map(|d| d.start_s.unwrap_or(0.0))
+        .filter(|&t| t > 0.0 && t <= s.duration_s)
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t.dedup();
+    t
+}
+
+fn output_failure(e: anyhow::Error) -> Failure {
+    Failure {
+        code: 2,
+        message: format!("{e:#}"),
+    }
+}
+
 /// `quadctl run`.
-pub fn run_and_write(s: &Scenario, out: Option<PathBuf>) -> Result<(), Failure> {
+pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(), Failure> {
     let dir = out.unwrap_or_else(|| default_out(s));
     let run = simulate(s)?;
     let m = metrics::compute(&run.trace, &run.control_times);
-    output::write_run(&dir, s, &run, &m).map_err(|e| Failure {
-        code: 2,
-        message: format!("{e:#}"),
-    })?;
+    output::write_run(&dir, s, &run, &m).map_err(output_failure)?;
+    if plot {
+        let label = s.controller.kind.name();
+        let figures = plot::run_figures(
+            &plot::FigureNames::plain(""),
+            &format!("{} ({label})", s.name),
+            &[plot::RunView {
+                label,
+                rows: &run.trace.rows,
+            }],
+            &gust_onsets(s),
+        );
+        for f in &figures {
+            plot::render::write(f, &dir).map_err(output_failure)?;
+        }
+    }
     let ise = m.ise;
     println!(
         "{} with {}: {}\n  ISE  x {:.4}  y {:.4}  z {:.4}  φ {:.4}  θ {:.4}  ψ {:.4}\n  IADU U1 {:.4}  τφ {:.4}  τθ {:.4}  τψ {:.4}\n  files in {}",

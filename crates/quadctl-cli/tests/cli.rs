@@ -314,3 +314,160 @@ fn scenarios_and_show_list_and_print_the_built_ins() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("[[path.piece]]"));
     assert_eq!(quadctl(&["show", "nope"]).status.code(), Some(2));
 }
+
+/// A PNG: signature, IHDR of the expected size, IEND at the end.
+fn assert_png(path: &Path) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    assert_eq!(&b[12..16], b"IHDR");
+    let w = u32::from_be_bytes(b[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(b[20..24].try_into().unwrap());
+    assert_eq!((w, h), (1200, 900), "{}", path.display());
+    assert_eq!(&b[b.len() - 8..b.len() - 4], b"IEND", "{}", path.display());
+}
+
+/// An SVG: one <svg> element, closed, with drawn lines and text in it.
+fn assert_svg(path: &Path) {
+    let t = std::fs::read_to_string(path).unwrap();
+    let t = t.trim();
+    assert!(
+        t.starts_with("<svg") || t.starts_with("<?xml"),
+        "{}",
+        path.display()
+    );
+    assert!(t.ends_with("</svg>"), "{}", path.display());
+    assert_eq!(t.matches("<svg").count(), 1);
+    assert!(
+        t.contains("<polyline") || t.contains("<path"),
+        "{}: no lines",
+        path.display()
+    );
+    assert!(t.contains("<text"), "{}: no text", path.display());
+}
+
+#[test]
+fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
+    let out = temp_dir("paper");
+    let o = quadctl(&[
+        "paper",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=6.0",
+        "--set",
+        "simulation.log_every=50",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Progress goes to stderr as plain lines when it is not a terminal.
+    assert!(stderr(&o).contains("[1/"), "{}", stderr(&o));
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let runs = summary["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 8);
+    for r in runs {
+        let name = r["name"].as_str().unwrap();
+        let dir = out.join("runs").join(name);
+        for f in ["trace.csv", "metrics.json", "scenario.toml"] {
+            assert!(dir.join(f).is_file(), "{name}/{f}");
+        }
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap())
+                .unwrap();
+        for table in ["ise", "iadu", "final_max_error"] {
+            assert_eq!(r["metrics"][table], m[table], "{name}: {table}");
+        }
+    }
+    // Tables 1 and 2 are the stretches runs' metrics.
+    let metrics = |run: &str| -> serde_json::Value {
+        serde_json::from_str(
+            &std::fs::read_to_string(out.join("runs").join(run).join("metrics.json")).unwrap(),
+        )
+        .unwrap()
+    };
+    let (mpc, bs) = (
+        metrics("stretches-mpc-hinf"),
+        metrics("stretches-backstepping"),
+    );
+    for k in ["x", "y", "z", "phi", "theta", "psi"] {
+        assert_eq!(summary["table1_ise"][k]["mpc_hinf"], mpc["ise"][k]);
+        assert_eq!(summary["table1_ise"][k]["backstepping"], bs["ise"][k]);
+        let (p, b) = (
+            mpc["ise"][k].as_f64().unwrap(),
+            bs["ise"][k].as_f64().unwrap(),
+        );
+        let red = summary["table1_ise"][k]["reduction_pct"].as_f64().unwrap();
+        assert!((red - 100.0 * (b - p) / b).abs() < 1e-9);
+    }
+    for k in ["thrust", "tau_phi", "tau_theta", "tau_psi"] {
+        assert_eq!(summary["table2_iadu"][k]["mpc_hinf"], mpc["iadu"][k]);
+        assert_eq!(summary["table2_iadu"][k]["backstepping"], bs["iadu"][k]);
+    }
+    assert!(
+        summary["table1_ise"]["x"]["paper_mpc_hinf"]
+            .as_f64()
+            .unwrap()
+            == 18.2883
+    );
+    let claims = summary["claims"].as_array().unwrap();
+    assert_eq!(claims.len(), 5);
+    for c in claims {
+        let v = c["verdict"].as_str().unwrap();
+        assert!(v == "reproduced" || v == "not reproduced");
+        assert!(!c["evidence"].as_str().unwrap().is_empty());
+    }
+
+    let figures: Vec<PathBuf> = std::fs::read_dir(out.join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let pngs: Vec<&PathBuf> = figures
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    let svgs: Vec<&PathBuf> = figures
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
+    assert_eq!((pngs.len(), svgs.len()), (12, 12));
+    for p in &pngs {
+        assert_png(p);
+    }
+    for s in &svgs {
+        assert_svg(s);
+    }
+    for fig in [
+        "fig03-path",
+        "fig04-position",
+        "fig05-position-error",
+        "fig06-orientation",
+        "fig07-orientation-error",
+        "fig08-path",
+        "fig09-position",
+        "fig10-position-error",
+        "fig11-orientation",
+        "fig12-inputs",
+    ] {
+        assert!(
+            out.join("figures").join(format!("{fig}.png")).is_file(),
+            "{fig}"
+        );
+    }
+
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for needle in [
+        "Table 1: ISE",
+        "Table 2: IADU",
+        "The paper's claims",
+        "figures/fig10-position-error.png",
+        "18.29",
+    ] {
+        assert!(md.contains(needle), "report.md lacks {needle}");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(html.matches("<svg").count(), 12, "every figure inlined");
+    assert!(
+        !html.contains("<img") && !html.contains("src=\"http"),
+        "self-contained"
+    );
+}

@@ -1,0 +1,383 @@
+//! `quadctl paper`: the run grid of scenarios.md (paper §6), its figures and its report.
+//!
+//! Grid: `circle` for mass/inertia scales {1.0, 0.7, 1.3} × integral action {on, off}, and
+//! `stretches` with `mpc-hinf` and with `backstepping`. The runs are independent and go to the
+//! cores with rayon; a progress bar shows on a terminal, plain lines otherwise.
+
+use crate::load::{self, Source};
+use crate::plot::{self, FigureNames, RunView};
+use crate::{builtin, output, report, run, Failure};
+use indicatif::{ProgressBar, ProgressStyle};
+use quadctl::metrics::{self, Metrics};
+use quadctl::scenario::{ControllerKind, Scenario};
+use quadctl::sim::RunOutput;
+use rayon::prelude::*;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Which part of paper §6 a run belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Group {
+    /// The first simulation (Figs. 3–7).
+    Circle,
+    /// The second simulation (Figs. 8–12, Tables 1–2).
+    Stretches,
+}
+
+impl Group {
+    /// Its name in `summary.json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Group::Circle => "circle",
+            Group::Stretches => "stretches",
+        }
+    }
+}
+
+/// One run of the grid.
+#[derive(Debug, Clone)]
+pub struct GridRun {
+    /// Folder name under `runs/`.
+    pub name: String,
+    /// Legend text.
+    pub label: String,
+    /// Which simulation.
+    pub group: Group,
+    /// Mass and inertia scale 1 + δ.
+    pub scale: f64,
+    /// The `--set` overrides that make this run from its built-in scenario.
+    pub sets: Vec<String>,
+}
+
+/// A finished run.
+pub struct Finished {
+    /// Its place in the grid.
+    pub run: GridRun,
+    /// The scenario as run.
+    pub scenario: Scenario,
+    /// Trace and termination.
+    pub output: RunOutput,
+    /// Its indexes.
+    pub metrics: Metrics,
+}
+
+/// The grid of scenarios.md, in report order.
+pub fn grid() -> Vec<GridRun> {
+    let mut runs = Vec::new();
+    for integral in [true, false] {
+        for scale in [1.0, 0.7, 1.3] {
+            let delta = ((scale - 1.0) * 100.0f64).round();
+            let params = if delta == 0.0 {
+                "nominal".to_string()
+            } else {
+                format!("δm = δJ = {delta:+} %")
+            };
+            runs.push(GridRun {
+                name: format!(
+                    "circle-scale-{scale:.1}{}",
+                    if integral { "" } else { "-no-integral" }
+                ),
+                label: if integral {
+                    params
+                } else {
+                    format!("{params}, no integral action")
+                },
+                group: Group::Circle,
+                scale,
+                sets: vec![
+                    format!("plant.mass_scale={scale}"),
+                    format!("plant.inertia_scale={scale}"),
+                    format!("controller.integral_action={integral}"),
+                ],
+            });
+        }
+    }
+    for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
+        runs.push(GridRun {
+            name: format!("stretches-{}", kind.name()),
+            label: match kind {
+                ControllerKind::MpcHinf => "MPC + nonlinear H∞".into(),
+                ControllerKind::Backstepping => "integral backstepping".into(),
+            },
+            group: Group::Stretches,
+            scale: 1.0,
+            sets: vec![format!("controller.kind={}", kind.name())],
+        });
+    }
+    runs
+}
+
+fn failure(e: anyhow::Error) -> Failure {
+    Failure {
+        code: 2,
+        message: format!("{e:#}"),
+    }
+}
+
+/// Prints progress: a bar on a terminal, one plain line per step otherwise.
+struct Progress {
+    bar: Option<ProgressBar>,
+    total: usize,
+}
+
+impl Progress {
+    fn new(total: usize) -> Self {
+        let bar = std::io::stderr().is_terminal().then(|| {
+            let b = ProgressBar::new(total as u64);
+            if let Ok(style) = ProgressStyle::with_template(
+                "{spinner} [{elapsed_precise}] {bar:30} {pos}/{len} {msg}",
+            ) {
+                b.set_style(style);
+            }
+            b
+        });
+        Self { bar, total }
+    }
+
+    fn step(&self, done: usize, what: &str) {
+        match &self.bar {
+            Some(b) => {
+                b.inc(1);
+                b.set_message(what.to_string());
+            }
+            None => eprintln!("[{done}/{}] {what}", self.total),
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}
+
+/// `quadctl paper`.
+pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
+    let started = Instant::now();
+    let dir = out.unwrap_or_else(|| Path::new("out").join("paper"));
+    let grid = grid();
+    // Every scenario is loaded and validated before anything runs.
+    let scenarios = grid
+        .iter()
+        .map(|g| {
+            let name = g.group.name();
+            let source = Source {
+                name: format!("{name} (built-in)"),
+                text: builtin::find(name).unwrap_or_default().to_string(),
+            };
+            let all: Vec<String> = g.sets.iter().chain(sets).cloned().collect();
+            load::parse(&source, &all)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+
+    let figure_count = 12;
+    let progress = Progress::new(grid.len() + figure_count + 1);
+    let done = std::sync::atomic::AtomicUsize::new(0);
+    let tick = |what: String| {
+        let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+        progress.step(n, &what);
+    };
+
+    let finished = grid
+        .into_par_iter()
+        .zip(scenarios)
+        .map(|(g, scenario)| {
+            let output = run::simulate(&scenario)?;
+            let metrics = metrics::compute(&output.trace, &output.control_times);
+            output::write_run(
+                &dir.join("runs").join(&g.name),
+                &scenario,
+                &output,
+                &metrics,
+            )
+            .map_err(failure)?;
+            tick(format!("{} ({})", g.name, output.termination));
+            Ok(Finished {
+                run: g,
+                scenario,
+                output,
+                metrics,
+            })
+        })
+        .collect::<Result<Vec<_>, Failure>>()?;
+
+    let figures_dir = dir.join("figures");
+    std::fs::create_dir_all(&figures_dir).map_err(|e| {
+        failure(anyhow::anyhow!(
+            "cannot create {}: {e}",
+            figures_dir.display()
+        ))
+    })?;
+    let plots = figures(&finished);
+    let captions: Vec<(String, String)> = plots
+        .iter()
+        .map(|(p, caption)| (p.name().to_string(), caption.clone()))
+        .collect();
+    plots
+        .par_iter()
+        .map(|(p, _)| {
+            plot::render::write(p, &figures_dir).map_err(failure)?;
+            tick(format!("figure {}", p.name()));
+            Ok(())
+        })
+        .collect::<Result<Vec<()>, Failure>>()?;
+
+    let command = std::iter::once("quadctl paper".to_string())
+        .chain(sets.iter().map(|s| format!("--set {s}")))
+        .collect::<Vec<_>>()
+        .join(" ");
+    let results = report::Results {
+        runs: &finished,
+        figures: &captions,
+        command,
+    };
+    report::write(&dir, &results).map_err(failure)?;
+    tick("report".into());
+    progress.finish();
+
+    print_summary(&results, &dir, started);
+    let diverged: Vec<String> = finished
+        .iter()
+        .filter(|f| !f.output.termination.is_completed())
+        .map(|f| format!("{}: {}", f.run.name, f.output.termination))
+        .collect();
+    if diverged.is_empty() {
+        Ok(())
+    } else {
+        Err(Failure {
+            code: 1,
+            message: format!(
+                "{} run(s) diverged (their files are written): {}",
+                diverged.len(),
+                diverged.join("; ")
+            ),
+        })
+    }
+}
+
+/// The paper's figures: Figs. 3–7 (circle, one curve per parameter set plus the no-integral
+/// run) and Figs. 8–12 (stretches, both controllers), with their captions.
+fn figures(finished: &[Finished]) -> Vec<(plot::Plot, String)> {
+    let mut out = Vec::new();
+    let pick =
+        |pred: &dyn Fn(&Finished) -> bool| finished.iter().filter(|f| pred(f)).collect::<Vec<_>>();
+    let mut circle =
+        pick(&|f| f.run.group == Group::Circle && f.scenario.controller.integral_action);
+    circle.extend(pick(&|f| {
+        f.run.group == Group::Circle && !f.scenario.controller.integral_action && f.run.scale == 1.0
+    }));
+    let stretches = pick(&|f| f.run.group == Group::Stretches);
+    let named = |n: &[&str; 6]| FigureNames {
+        path: n[0].into(),
+        position: n[1].into(),
+        position_error: n[2].into(),
+        orientation: n[3].into(),
+        orientation_error: n[4].into(),
+        inputs: n[5].into(),
+    };
+    let groups = [
+        (
+            &circle,
+            named(&[
+                "fig03-path",
+                "fig04-position",
+                "fig05-position-error",
+                "fig06-orientation",
+                "fig07-orientation-error",
+                "circle-inputs",
+            ]),
+            "Circle",
+            [
+                "paper Fig. 3",
+                "paper Fig. 4",
+                "paper Fig. 5",
+                "paper Fig. 6",
+                "paper Fig. 7",
+                "not in the paper",
+            ],
+        ),
+        (
+            &stretches,
+            named(&[
+                "fig08-path",
+                "fig09-position",
+                "fig10-position-error",
+                "fig11-orientation",
+                "stretches-orientation-error",
+                "fig12-inputs",
+            ]),
+            "Stretches",
+            [
+                "paper Fig. 8",
+                "paper Fig. 9",
+                "paper Fig. 10",
+                "paper Fig. 11",
+                "not in the paper",
+                "paper Fig. 12",
+            ],
+        ),
+    ];
+    for (runs, names, title, paper_numbers) in groups {
+        if runs.is_empty() {
+            continue;
+        }
+        let views: Vec<RunView> = runs
+            .iter()
+            .map(|f| RunView {
+                label: &f.run.label,
+                rows: &f.output.trace.rows,
+            })
+            .collect();
+        let onsets = run::gust_onsets(&runs[0].scenario);
+        let kinds = [
+            "path following",
+            "position",
+            "position error",
+            "orientation",
+            "orientation error",
+            "control inputs",
+        ];
+        for ((p, number), kind) in plot::run_figures(&names, title, &views, &onsets)
+            .into_iter()
+            .zip(paper_numbers)
+            .zip(kinds)
+        {
+            out.push((p, format!("{title}: {kind} ({number})")));
+        }
+    }
+    out
+}
+
+fn print_summary(results: &report::Results, dir: &Path, started: Instant) {
+    println!(
+        "paper §6 reproduced in {:.1} s; report in {}",
+        started.elapsed().as_secs_f64(),
+        dir.join("report.md").display()
+    );
+    let names = ["x", "y", "z", "φ", "θ", "ψ"];
+    println!("Table 1 (ISE)      MPC+H∞   backstepping  reduction   (paper)");
+    for ((_, r), n) in results.table_ise().iter().zip(names) {
+        println!(
+            "  {n:<3} {:>14} {:>14} {:>10}  ({})",
+            report::num(r.mpc_hinf),
+            report::num(r.backstepping),
+            report::pct(r.reduction_pct),
+            report::pct(r.paper_reduction_pct)
+        );
+    }
+    let inputs = ["U1", "τφ", "τθ", "τψ"];
+    println!("Table 2 (IADU)     MPC+H∞   backstepping  reduction   (paper)");
+    for ((_, r), n) in results.table_iadu().iter().zip(inputs) {
+        println!(
+            "  {n:<3} {:>14} {:>14} {:>10}  ({})",
+            report::num(r.mpc_hinf),
+            report::num(r.backstepping),
+            report::pct(r.reduction_pct),
+            report::pct(r.paper_reduction_pct)
+        );
+    }
+    for c in results.claims() {
+        println!("  [{}] {}", c.verdict, c.claim);
+    }
+}

@@ -10,6 +10,11 @@ mod plot;
 mod report;
 mod run;
 
+#[cfg(test)]
+mod tests {
+    mod load_mutations;
+}
+
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 use std::process::ExitCode;

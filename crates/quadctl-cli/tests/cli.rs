@@ -137,28 +137,57 @@ fn log_every_thins_the_trace_but_keeps_the_last_row() {
 }
 
 #[test]
-fn a_diverged_run_exits_1_and_still_writes_its_files() {
-    let out = temp_dir("diverged");
-    // A 1 N thrust cannot hold a 0.74 kg vehicle: it falls away from the path.
-    let o = quadctl(&[
-        "run",
-        "circle",
-        "--out",
-        out.to_str().unwrap(),
-        "--set",
-        "plant.thrust_max_n=1.0",
-        "--set",
-        "termination.max_position_error_m=3.0",
-    ]);
-    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
-    assert!(stderr(&o).contains("diverged (position)"), "{}", stderr(&o));
-    let metrics: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
-    assert_eq!(metrics["termination"]["kind"], "diverged");
-    assert_eq!(metrics["termination"]["reason"], "position");
-    let t = metrics["termination"]["t_s"].as_f64().unwrap();
-    let (_, rows) = read_trace(&out);
-    assert_eq!(rows.last().unwrap()[0], t);
+fn diverged_runs_exit_1_name_their_reason_and_still_write_their_files() {
+    let cases: [(&[&str], &str); 3] = [
+        // A 1 N thrust cannot hold a 0.74 kg vehicle: it falls away from the path.
+        (
+            &[
+                "plant.thrust_max_n=1.0",
+                "termination.max_position_error_m=3.0",
+            ],
+            "position",
+        ),
+        // A tilt limit near π/2 and a far start: the vehicle tips over.
+        (
+            &[
+                "controller.tilt_max_rad=1.55",
+                "initial.position_m=[30.0, 0.0, 3.0]",
+                "termination.max_position_error_m=1000.0",
+            ],
+            "tilt",
+        ),
+        // An overflowing torque gust: the state becomes infinite.
+        (&["disturbance[1].value=1e308"], "non_finite"),
+    ];
+    for (sets, reason) in cases {
+        let out = temp_dir(reason);
+        let mut args = vec!["run", "circle", "--out", out.to_str().unwrap()];
+        for s in sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = quadctl(&args);
+        assert_eq!(o.status.code(), Some(1), "{reason}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(&format!("diverged ({reason})")),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!stderr(&o).contains("panicked"));
+        let metrics: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap())
+                .unwrap();
+        assert_eq!(metrics["termination"]["kind"], "diverged");
+        assert_eq!(metrics["termination"]["reason"], reason);
+        let t = metrics["termination"]["t_s"].as_f64().unwrap();
+        let mut r = csv::Reader::from_path(out.join("trace.csv")).unwrap();
+        let last = r.records().last().unwrap().unwrap();
+        assert_eq!(
+            last[0].parse::<f64>().unwrap(),
+            t,
+            "{reason}: the trace ends at the divergence"
+        );
+    }
 }
 
 /// (file text or None for the built-in circle, --set values, the text the message must hold).
@@ -248,6 +277,52 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
             "plant.cross_inertia_kg_m2",
         ),
         (None, vec!["noequals"], "expected KEY=VALUE"),
+        // Every rule of interfaces.md's validation list, one bad value each.
+        (None, vec!["duration_s=inf"], "duration_s: must be a finite number"),
+        (None, vec!["duration_s=0.0"], "duration_s: must be > 0"),
+        (None, vec!["duration_s=10.0005"], "duration_s: 10.0005 s is not an integer multiple of timing.plant_step_s"),
+        (None, vec!["timing.plant_step_s=0.0"], "timing.plant_step_s: must be > 0"),
+        (None, vec!["timing.attitude_step_s=0.0015"], "timing.attitude_step_s: 0.0015 s is not an integer multiple"),
+        (None, vec!["timing.attitude_step_s=0.002", "timing.position_step_s=0.005"], "timing.position_step_s: 0.005 s is not an integer multiple of timing.attitude_step_s"),
+        (None, vec!["vehicle.inertia_kg_m2=[0.004, 0.004, -0.0084]"], "vehicle.inertia_kg_m2[2]: must be > 0"),
+        (None, vec!["vehicle.inertia_kg_m2=[0.004, 0.004]"], "vehicle.inertia_kg_m2: invalid length 2"),
+        (None, vec!["vehicle.gravity_m_s2=-9.81"], "vehicle.gravity_m_s2: must be > 0"),
+        (None, vec!["plant.inertia_scale=0.0"], "plant.inertia_scale: must be > 0"),
+        (None, vec!["plant.thrust_min_n=20.0"], "plant.thrust_min_n: must be < plant.thrust_max_n"),
+        (None, vec!["plant.torque_max_n_m=[2.0, 0.0, 2.0]"], "plant.torque_max_n_m[1]: must be > 0"),
+        (None, vec!["plant.actuator=rotor"], "plant.actuator: unknown variant `rotor`"),
+        (None, vec!["controller.thrust_min_n=5.0", "controller.thrust_max_n=5.0"], "controller.thrust_min_n: must be < controller.thrust_max_n"),
+        (None, vec!["controller.tilt_max_rad=0.0"], "controller.tilt_max_rad: must be in (0, pi/2)"),
+        (None, vec!["controller.esspc.height.r=0.0"], "controller.esspc.height.r: must be > 0"),
+        (None, vec!["controller.esspc.xy.q=[26, -35, 20, 26, 35, 20]"], "controller.esspc.xy.q[1]: must be >= 0"),
+        (None, vec!["controller.esspc.xy.r=[75.0]"], "controller.esspc.xy.r: invalid length 1"),
+        (None, vec!["controller.esspc.terminal=lqr"], "controller.esspc.terminal: unknown variant `lqr`"),
+        (None, vec!["controller.esspc.reference_thrust=approx"], "controller.esspc.reference_thrust: unknown variant"),
+        (None, vec!["controller.hinf.w2=0.0"], "controller.hinf.w2: must be > 0"),
+        (None, vec!["controller.hinf.w3=-1.0"], "controller.hinf.w3: must be >= 0"),
+        (None, vec!["controller.hinf.wu=-1.5"], "controller.hinf.wu: must be > 0"),
+        (None, vec!["controller.filter.kind=second-order"], "controller.filter.kind: unknown variant"),
+        (None, vec!["controller.filter.omega_rad_s=0.0"], "controller.filter.omega_rad_s: must be > 0"),
+        (None, vec!["controller.backstepping.z=[2.3, 0.0, 2.9]"], "controller.backstepping.z[1]: must be > 0"),
+        (None, vec!["controller.backstepping.psi=[1.0, 1.0, -1.0]"], "controller.backstepping.psi[2]: must be >= 0"),
+        (None, vec!["initial.euler_rad=[-1.6, 0.0, 0.0]"], "initial.euler_rad[0]: must be in (-pi/2, pi/2)"),
+        (None, vec!["initial.velocity_m_s=[0.0, nan, 0.0]"], "initial.velocity_m_s[1]: must be a finite number"),
+        (None, vec!["simulation.log_every=0"], "simulation.log_every: must be >= 1"),
+        (None, vec!["termination.max_position_error_m=0.0"], "termination.max_position_error_m: must be > 0"),
+        (None, vec!["disturbance[0].channel=force_w"], "disturbance[0].channel: unknown variant `force_w`"),
+        (None, vec!["disturbance[0].kind=pulse"], "disturbance[0].end_s: is required"),
+        (None, vec!["disturbance[0].kind=pulse", "disturbance[0].end_s=4.0"], "disturbance[0].end_s: must be > start_s"),
+        (None, vec!["disturbance[0].end_s=9.0"], "disturbance[0].end_s: is not used for a disturbance of kind \"step\""),
+        (None, vec!["disturbance[0].kind=sine", "disturbance[0].amplitude=1.0", "disturbance[0].frequency_hz=1.0"], "disturbance[0].value: is not used"),
+        (None, vec!["disturbance[1].kind=sine", "disturbance[1].value=-1e400"], "disturbance[1]"),
+        (None, vec!["path.period_s=-40.0"], "path.period_s: must be > 0"),
+        (None, vec!["path.start_m=[0.0, 0.0, 0.0]"], "path.start_m: is not used by a path of kind \"circle\""),
+        (None, vec!["path.kind=pieces"], "path.center_m: is not used by a path of kind \"pieces\""),
+        (None, vec!["name=\"\""], "name: must not be empty"),
+        (file("[path]\n"), vec![], "duplicate key"),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\n".into()), vec![], "path.start_m: is required"),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\nstart_m = [0, 0, 1]\n[[path.piece]]\nkind = \"arc\"\nduration_s = 1.0\nsweep_rad = 1.0\n".into()), vec![], "path.piece[0].center_m: is required"),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\nstart_m = [0, 0, 1]\n".into()), vec![], "path.piece: a path of kind \"pieces\" needs at least one"),
     ]
 }
 

@@ -1,6 +1,8 @@
 //! The whole cascade on the paper's circle (scenarios.md `circle`), and hover.
 
-use quadctl::scenario::{ControllerKind, Scenario};
+mod common;
+
+use quadctl::scenario::ControllerKind;
 use quadctl::sim::RunOutput;
 
 /// Paper §6: "null steady-state error"; we ask for 5 mm and 2 mrad once the last gust (30 s)
@@ -9,7 +11,7 @@ const POSITION_TOL_M: f64 = 5e-3;
 const ATTITUDE_TOL_RAD: f64 = 2e-3;
 
 fn circle(scale: f64, integral: bool, kind: ControllerKind) -> RunOutput {
-    let mut s = Scenario::paper_circle();
+    let mut s = common::builtin("circle");
     s.plant.mass_scale = scale;
     s.plant.inertia_scale = scale;
     s.controller.integral_action = integral;
@@ -64,7 +66,7 @@ fn backstepping_tracks_the_circle_with_null_steady_error() {
 #[test]
 fn hover_holds_with_both_controllers() {
     for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
-        let mut s = Scenario::paper_circle();
+        let mut s = common::builtin("circle");
         // A circle of radius 0 and no height change is a hover reference.
         s.path.radius_m = Some(0.0);
         s.path.z_amplitude_m = Some(0.0);
@@ -90,7 +92,7 @@ fn hover_holds_with_both_controllers() {
 
 #[test]
 fn a_run_is_bit_identical_when_repeated() {
-    let s = Scenario::paper_circle();
+    let s = common::builtin("circle");
     let mut sim = s.build().unwrap();
     let a = sim.run();
     let b = sim.run();

@@ -236,6 +236,8 @@ impl PositionController for BacksteppingPosition {
         let u_bar = Vector2::new(v.x, v.y) * (mass / divisor);
         let tilt = tilt_command(u_bar, m.eta[2], self.limits.tilt_max);
         let attitude = Vector3::new(tilt.roll, tilt.pitch, r.yaw);
+        // Guard: finite inputs can still overflow (huge gains or errors); a non-finite command
+        // is reported, never sent, and the integrals are not advanced on it.
         if !(thrust.is_finite() && attitude.iter().all(|x| x.is_finite())) {
             return Err(ControlError::NonFiniteOutput {
                 controller: POSITION,
@@ -323,6 +325,7 @@ impl AttitudeController for BacksteppingAttitude {
             iyy * v.y - (izz - ixx) * d.x * d.z,
             izz * v.z - (ixx - iyy) * d.x * d.y,
         );
+        // Guard: as above, an overflowed torque is an error, not a command.
         if !tau.iter().all(|x| x.is_finite()) {
             return Err(ControlError::NonFiniteOutput {
                 controller: ATTITUDE,

@@ -177,7 +177,8 @@ impl AttitudeController for HinfAttitude {
 
     fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError> {
         input.check_finite(NAME)?;
-        let trig = EulerTrig::new(&input.eta);
+        // M and C depend on φ and θ only.
+        let trig = EulerTrig::roll_pitch(&input.eta);
         let terms = self.model.terms(&trig, &input.eta_dot);
         let r = &input.reference;
         let e = attitude_error(&input.eta, &r.eta);
@@ -185,6 +186,8 @@ impl AttitudeController for HinfAttitude {
         let tau = self
             .gains
             .torque(&terms, &input.eta_dot, r, &e, &e_dot, &self.sigma);
+        // Guard: finite inputs can still overflow (e.g. η̈r of 1e300); a non-finite torque is
+        // reported as an error before σ is advanced, so the controller state stays clean.
         if !tau.iter().all(|v| v.is_finite()) {
             return Err(ControlError::NonFiniteOutput {
                 controller: NAME,

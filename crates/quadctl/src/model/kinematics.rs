@@ -44,6 +44,22 @@ impl EulerTrig {
         }
     }
 
+    /// The values of φ and θ only, for W, W⁻¹ and their derivatives, which do not depend on ψ.
+    /// The ψ fields are NaN, so a misuse in [`EulerTrig::rotation`] shows at once.
+    #[inline]
+    pub fn roll_pitch(eta: &Vector3<f64>) -> Self {
+        let (s_phi, c_phi) = eta[0].sin_cos();
+        let (s_theta, c_theta) = eta[1].sin_cos();
+        Self {
+            s_phi,
+            c_phi,
+            s_theta,
+            c_theta,
+            s_psi: f64::NAN,
+            c_psi: f64::NAN,
+        }
+    }
+
     /// R(η) = Rz(ψ) Ry(θ) Rx(φ), body → inertial (S1).
     #[inline]
     pub fn rotation(&self) -> Matrix3<f64> {
@@ -118,6 +134,10 @@ pub fn euler_rate_matrix_inverse(eta: &Vector3<f64>) -> Matrix3<f64> {
 #[inline]
 pub fn wrap_angle(angle: f64) -> f64 {
     use std::f64::consts::PI;
+    // Fast path: most angles are already in range (and `%` is a libm call).
+    if angle > -PI && angle <= PI {
+        return angle;
+    }
     let mut a = angle % (2.0 * PI); // in (−2π, 2π), sign of `angle`
     if a > PI {
         a -= 2.0 * PI;
@@ -152,6 +172,31 @@ pub fn euler_from_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
         2.0 * (y * z + w * x),
         1.0 - 2.0 * (x * x + y * y),
     )
+}
+
+/// Euler angles of a unit quaternion and their sines and cosines, read off the same entries of
+/// R(q): cθ = √(R32² + R33²) ≥ 0, sθ = −R31, sφ = R32/cθ, cφ = R33/cθ, sψ = R21/cθ, cψ = R11/cθ.
+/// Equal to `EulerTrig::new(&euler_from_quaternion(q))` to rounding, without six more
+/// trigonometric calls; used by the simulator's measurement. For |θ| → π/2 (cθ → 0) the
+/// quotients lose accuracy, which the plant's validity set (|θ| < π/2 − 0.05) keeps away.
+pub fn euler_and_trig_from_quaternion(q: &UnitQuaternion<f64>) -> (Vector3<f64>, EulerTrig) {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let r11 = 1.0 - 2.0 * (y * y + z * z);
+    let r21 = 2.0 * (x * y + w * z);
+    let r31 = 2.0 * (x * z - w * y);
+    let r32 = 2.0 * (y * z + w * x);
+    let r33 = 1.0 - 2.0 * (x * x + y * y);
+    let eta = euler_from_entries(r11, r21, r31, r32, r33);
+    let c_theta = (r32 * r32 + r33 * r33).sqrt();
+    let trig = EulerTrig {
+        s_phi: r32 / c_theta,
+        c_phi: r33 / c_theta,
+        s_theta: (-r31).clamp(-1.0, 1.0),
+        c_theta,
+        s_psi: r21 / c_theta,
+        c_psi: r11 / c_theta,
+    };
+    (eta, trig)
 }
 
 fn euler_from_entries(r11: f64, r21: f64, r31: f64, r32: f64, r33: f64) -> Vector3<f64> {
@@ -210,6 +255,29 @@ mod tests {
             epsilon = 1e-15
         );
         assert_relative_eq!(euler_from_quaternion(&q), eta, epsilon = 1e-14);
+    }
+
+    #[test]
+    fn trig_from_quaternion_equals_trig_of_its_angles() {
+        for eta in [
+            Vector3::new(0.3, -0.4, 2.5),
+            Vector3::new(-1.2, 1.4, -3.0),
+            Vector3::new(0.0, 0.0, 0.0),
+        ] {
+            let (angles, t) = euler_and_trig_from_quaternion(&quaternion_from_euler(&eta));
+            let r = EulerTrig::new(&eta);
+            assert_relative_eq!(angles, eta, epsilon = 1e-14);
+            for (a, b) in [
+                (t.s_phi, r.s_phi),
+                (t.c_phi, r.c_phi),
+                (t.s_theta, r.s_theta),
+                (t.c_theta, r.c_theta),
+                (t.s_psi, r.s_psi),
+                (t.c_psi, r.c_psi),
+            ] {
+                assert!((a - b).abs() < 1e-14, "{a} vs {b}");
+            }
+        }
     }
 
     #[test]

@@ -13,7 +13,9 @@
 
 use super::actuator::AppliedInput;
 use super::disturbance::Wrench;
-use super::kinematics::{euler_from_quaternion, quaternion_from_euler, EulerTrig};
+use super::kinematics::{
+    euler_and_trig_from_quaternion, euler_from_quaternion, quaternion_from_euler, EulerTrig,
+};
 use super::params::PlantParams;
 use crate::integrate::rk4_step;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
@@ -78,14 +80,22 @@ impl PlantState {
 
     /// What the controllers measure.
     pub fn measure(&self) -> Measurement {
-        let eta = self.euler();
-        let eta_dot = EulerTrig::new(&eta).euler_rate_matrix_inverse() * self.body_rate;
-        Measurement {
-            position: self.position,
-            velocity: self.velocity,
-            eta,
-            eta_dot,
-        }
+        self.measure_with_trig().0
+    }
+
+    /// The measurement and the sines and cosines of its angles (for the actuator's W⁻ᵀ).
+    pub fn measure_with_trig(&self) -> (Measurement, EulerTrig) {
+        let (eta, trig) = euler_and_trig_from_quaternion(&self.attitude);
+        let eta_dot = trig.euler_rate_matrix_inverse() * self.body_rate;
+        (
+            Measurement {
+                position: self.position,
+                velocity: self.velocity,
+                eta,
+                eta_dot,
+            },
+            trig,
+        )
     }
 
     /// Every component finite.

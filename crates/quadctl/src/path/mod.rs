@@ -110,23 +110,6 @@ pub struct PathConfig {
 }
 
 impl PathConfig {
-    /// The paper's circle with every key filled in.
-    pub fn paper_circle() -> Self {
-        let c = Circle::paper();
-        Self {
-            kind: PathKind::Circle,
-            center_m: Some(c.center),
-            radius_m: Some(c.radius),
-            z_mean_m: Some(c.z_mean),
-            z_amplitude_m: Some(c.z_amplitude),
-            period_s: Some(c.period),
-            yaw_rad: Some(c.yaw),
-            start_m: None,
-            start_yaw_rad: None,
-            piece: Vec::new(),
-        }
-    }
-
     /// The same configuration with every default of its kind filled in (what `scenario.toml`
     /// writes back).
     pub fn resolved(&self) -> Self {

@@ -7,8 +7,8 @@
 //! dotted key and the rule.
 //!
 //! Choice where the spec is silent: a file without `[[disturbance]]` tables has **no**
-//! disturbances (the built-in scenarios list the paper's gusts explicitly, and
-//! [`paper_gusts`] gives them).
+//! disturbances (the built-in scenario files, `scenarios/*.toml`, list the paper's gusts
+//! explicitly).
 
 pub mod disturbance;
 pub mod tables;
@@ -24,7 +24,7 @@ use crate::control::{
     AttitudeController, AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionController,
 };
 use crate::error::{check, ConfigError, Rule};
-use crate::model::{Channel, Disturbances, Plant};
+use crate::model::{Disturbances, Plant};
 use crate::path::PathConfig;
 use crate::sim::{Simulation, Timing};
 
@@ -68,45 +68,7 @@ pub struct Scenario {
     pub termination: TerminationConfig,
 }
 
-/// The paper's gust schedule (scenarios.md): persistent 1 N / 1 N·m steps 5 s apart, on
-/// force_x, torque_x, force_y, torque_y, force_z, torque_z.
-pub fn paper_gusts() -> Vec<DisturbanceConfig> {
-    [
-        (Channel::ForceX, 5.0),
-        (Channel::TorqueX, 10.0),
-        (Channel::ForceY, 15.0),
-        (Channel::TorqueY, 20.0),
-        (Channel::ForceZ, 25.0),
-        (Channel::TorqueZ, 30.0),
-    ]
-    .iter()
-    .map(|&(c, t)| DisturbanceConfig::step(c, 1.0, t))
-    .collect()
-}
-
 impl Scenario {
-    /// The paper's circle (scenarios.md `circle`), as the built-in file defines it.
-    pub fn paper_circle() -> Self {
-        Self {
-            name: "circle".into(),
-            description: "Paper §6, first simulation".into(),
-            duration_s: 40.0,
-            timing: TimingConfig::default(),
-            vehicle: VehicleConfig::default(),
-            plant: PlantConfig::default(),
-            initial: InitialConfig {
-                position_m: [0.0, 0.5, 0.5],
-                euler_rad: [0.0, 0.0, 0.5],
-                ..InitialConfig::default()
-            },
-            path: PathConfig::paper_circle(),
-            disturbance: paper_gusts(),
-            simulation: SimulationConfig::default(),
-            controller: ControllerConfig::default(),
-            termination: TerminationConfig::default(),
-        }
-    }
-
     /// The scenario with every optional key of its path and disturbances written out (what
     /// `scenario.toml` records, so that running it repeats the run exactly).
     pub fn resolved(&self) -> Self {

@@ -17,7 +17,7 @@ use super::timing::Timing;
 use super::trace::{Trace, TraceRow};
 use crate::control::{AttitudeReference, Cascade, PositionCommand};
 use crate::model::kinematics::wrap_angle;
-use crate::model::{ActuatorLimits, AppliedInput, Disturbances, EulerTrig, Plant, PlantState};
+use crate::model::{ActuatorLimits, AppliedInput, Disturbances, Measurement, Plant, PlantState};
 use crate::path::{Path, PathSample};
 use nalgebra::Vector3;
 use std::time::Instant;
@@ -98,12 +98,14 @@ impl Simulation {
         }
 
         let mut state = self.initial;
-        let m0 = state.measure();
-        self.controller.reset(&m0.eta);
+        // The measurement of the current state, computed once per step (it also serves the
+        // validity check of the step before).
+        let (mut m, mut trig) = state.measure_with_trig();
+        self.controller.reset(&m.eta);
         let mut held = Held {
             position: PositionCommand {
                 thrust: 0.0,
-                attitude: m0.eta,
+                attitude: m.eta,
                 thrust_limited: false,
                 tilt_limited: false,
             },
@@ -112,14 +114,13 @@ impl Simulation {
             applied: AppliedInput::zero(),
         };
         let mut sample = self.path.sample(0.0);
-        if let Some((reason, detail)) = self.check(&state, &sample) {
-            rows.push(row(0, 0.0, &state, state.euler(), &sample, &held, false));
+        if let Some((reason, detail)) = self.check(&state, &m, &sample) {
+            rows.push(row(0, 0.0, &state, m.eta, &sample, &held, false));
             return self.finish(rows, times, diverged(reason, 0.0, detail));
         }
 
         for k in 0..n {
             let t = timing.time(k);
-            let m = state.measure();
             let position_update = k % timing.position_every == 0;
             let mut failure = None;
             if position_update {
@@ -164,11 +165,9 @@ impl Simulation {
             // (zero-order hold) until the next one. Every position update is also an inner
             // update (Δt is a multiple of h_att), so a new U1 is applied at once.
             if attitude_update || failure.is_some() {
-                held.applied = self.actuator.apply(
-                    &EulerTrig::new(&m.eta),
-                    held.position.thrust,
-                    &held.torque,
-                );
+                held.applied = self
+                    .actuator
+                    .apply(&trig, held.position.thrust, &held.torque);
             }
             rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
             if failure.is_some() || !finite {
@@ -191,32 +190,17 @@ impl Simulation {
             state = self.plant.step(&state, &held.applied, &wrench, h);
             let t_next = timing.time(k + 1);
             sample = self.path.sample(t_next);
-            if let Some((reason, detail)) = self.check(&state, &sample) {
+            (m, trig) = state.measure_with_trig();
+            if let Some((reason, detail)) = self.check(&state, &m, &sample) {
                 held.reference = self.controller.filter_state();
-                rows.push(row(
-                    k + 1,
-                    t_next,
-                    &state,
-                    state.euler(),
-                    &sample,
-                    &held,
-                    false,
-                ));
+                rows.push(row(k + 1, t_next, &state, m.eta, &sample, &held, false));
                 return self.finish(rows, times, diverged(reason, t_next, detail));
             }
         }
         // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
         // the commands held from step N − 1; no controller runs at T.
         held.reference = self.controller.filter_state();
-        rows.push(row(
-            n,
-            timing.time(n),
-            &state,
-            state.euler(),
-            &sample,
-            &held,
-            false,
-        ));
+        rows.push(row(n, timing.time(n), &state, m.eta, &sample, &held, false));
         self.finish(rows, times, Termination::Completed)
     }
 
@@ -238,14 +222,19 @@ impl Simulation {
     }
 
     /// (S11): finite, |φ|, |θ| < π/2 − 0.05, ‖p − p_ref‖ ≤ the limit.
-    fn check(&self, state: &PlantState, sample: &PathSample) -> Option<(DivergenceReason, String)> {
+    fn check(
+        &self,
+        state: &PlantState,
+        m: &Measurement,
+        sample: &PathSample,
+    ) -> Option<(DivergenceReason, String)> {
         if !state.is_finite() {
             return Some((
                 DivergenceReason::NonFinite,
                 "the plant state is not finite".to_string(),
             ));
         }
-        let eta = state.euler();
+        let eta = m.eta;
         for (i, name) in [(0, "φ"), (1, "θ")] {
             if eta[i].abs() >= self.limits.max_tilt {
                 return Some((

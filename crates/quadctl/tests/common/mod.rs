@@ -3,7 +3,15 @@
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use quadctl::scenario::Scenario;
 use serde_json::Value;
+
+/// The built-in scenario `scenarios/<name>.toml` (the same files the CLI embeds).
+pub fn builtin(name: &str) -> Scenario {
+    let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
+}
 
 /// The parsed `tests/data/<name>`.
 pub fn vectors(name: &str) -> Value {

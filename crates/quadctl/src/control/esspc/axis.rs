@@ -295,6 +295,7 @@ impl AxisMpc {
         let mut moves = [0.0; AXES];
         for (axis, m) in moves.iter_mut().enumerate() {
             *m = -self.rhs[(0, axis)];
+            // Guard: an overflowed move (a huge state) is an error, never a command.
             if !m.is_finite() {
                 return Err(ControlError::NonFiniteOutput {
                     controller,

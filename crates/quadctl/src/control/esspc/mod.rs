@@ -245,6 +245,8 @@ impl PositionController for Esspc {
         // 3–4. Tilt limit, inversion with the measured ψ; ψc from the path.
         let tilt = tilt_command(u_bar, m.eta[2], self.limits.tilt_max);
         let attitude = Vector3::new(tilt.roll, tilt.pitch, r.yaw);
+        // Guard: a non-finite U1 (clamp_thrust maps ±∞ to NaN) or angle is an error, and the
+        // integrals below are not advanced on it.
         if !(thrust.is_finite() && attitude.iter().all(|v| v.is_finite())) {
             return Err(ControlError::NonFiniteOutput {
                 controller: NAME,

@@ -1,0 +1,134 @@
+//! A control step allocates nothing: a counting global allocator around every controller
+//! update, the filter, the actuator and the plant step, and the whole simulation loop (whose
+//! allocations do not grow with the number of steps).
+
+mod common;
+
+use nalgebra::Vector3;
+use quadctl::control::backstepping::{
+    BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
+};
+use quadctl::control::{
+    AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, CommandLimits, Esspc,
+    EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionController,
+};
+use quadctl::model::{
+    ActuatorLimits, EulerTrig, Measurement, Plant, PlantParams, PlantState, VehicleParams, Wrench,
+};
+use quadctl::path::PathSample;
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<u64> = const { Cell::new(0) };
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.with(|c| c.set(c.get() + 1));
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations<R>(f: impl FnOnce() -> R) -> (u64, R) {
+    let before = ALLOCATIONS.with(Cell::get);
+    let r = f();
+    (ALLOCATIONS.with(Cell::get) - before, r)
+}
+
+fn measurement() -> Measurement {
+    Measurement {
+        position: Vector3::new(0.1, 0.45, 0.9),
+        velocity: Vector3::new(0.05, -0.1, 0.2),
+        eta: Vector3::new(0.05, -0.08, 0.4),
+        eta_dot: Vector3::new(0.1, 0.2, -0.05),
+    }
+}
+
+fn sample() -> PathSample {
+    PathSample {
+        position: Vector3::new(0.5, 0.0, 1.0),
+        velocity: Vector3::new(0.0, 0.078, 0.0),
+        acceleration: Vector3::new(-0.012, 0.0, 0.049),
+        yaw: 0.0,
+    }
+}
+
+#[test]
+fn controller_steps_allocate_nothing() {
+    let v = VehicleParams::paper();
+    let limits = CommandLimits::default();
+    let (m, r) = (measurement(), sample());
+    let input = AttitudeInput {
+        eta: m.eta,
+        eta_dot: m.eta_dot,
+        reference: AttitudeReference::constant(Vector3::new(0.0, 0.0, 0.3)),
+        torque_saturated: [false; 3],
+    };
+
+    let mut esspc = Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
+    // Unequal x and y tunings: two separate factorisations, also allocation-free.
+    let mut tuning = EsspcTuning::default();
+    tuning.xy.q[3] = 30.0;
+    let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, true, false).unwrap();
+    let mut hinf = HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, true).unwrap();
+    let gains = BacksteppingGains::default();
+    let mut bs_pos = BacksteppingPosition::new(&v, &gains, &limits, 0.05, true, true).unwrap();
+    let mut bs_att = BacksteppingAttitude::new(&v, &gains, 0.001, true, true).unwrap();
+    let mut filter = AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap();
+    let plant = Plant::new(PlantParams::new(&v, 1.0, 1.0, [2e-4, 4e-4, 3e-4]).unwrap());
+    let state = PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot);
+    let actuator = ActuatorLimits::default();
+
+    // Warm up once (nothing is lazily allocated, but be fair), then count.
+    let _ = esspc.update(&m, &r);
+    let (n, out) = allocations(|| {
+        for _ in 0..100 {
+            esspc.update(&m, &r).unwrap();
+            esspc_split.update(&m, &r).unwrap();
+            hinf.update(&input).unwrap();
+            bs_pos.update(&m, &r).unwrap();
+            bs_att.update(&input).unwrap();
+            filter.update(&Vector3::new(0.1, 0.0, 0.0));
+            let applied =
+                actuator.apply(&EulerTrig::new(&m.eta), 7.0, &Vector3::new(0.1, 0.0, 0.0));
+            let _ = plant.step(&state, &applied, &Wrench::default(), 0.001);
+        }
+        esspc.update(&m, &r)
+    });
+    assert!(out.is_ok());
+    assert_eq!(n, 0, "{n} allocations in 100 control steps");
+}
+
+#[test]
+fn the_simulation_loop_allocates_independently_of_its_length() {
+    let run = |duration: f64| {
+        let mut s = common::builtin("circle");
+        s.duration_s = duration;
+        let mut sim = s.build().unwrap();
+        allocations(|| sim.run()).0
+    };
+    let (short, long) = (run(1.0), run(4.0));
+    // The trace and the timing buffers are reserved once, before the loop.
+    assert_eq!(
+        short, long,
+        "allocations grew with the number of steps: {short} vs {long}"
+    );
+    assert!(
+        (1..=4).contains(&short),
+        "{short} allocations per run (the counter counts)"
+    );
+}

@@ -170,6 +170,60 @@ pub mod check {
         Ok(())
     }
 
+    /// The optional keys of a table whose `kind` decides which of them it takes: a key the kind
+    /// needs must be present (`is required for a piece of kind "line"`), a key it does not use
+    /// must be absent (`is not used for a piece of kind "hold"; remove it`).
+    pub struct KindKeys {
+        prefix: String,
+        context: String,
+    }
+
+    impl KindKeys {
+        /// For the table at `prefix` (e.g. `path.piece[2]`), a `what` (e.g. `a piece`) of `kind`.
+        pub fn new(prefix: &str, what: &str, kind: &str) -> Self {
+            Self {
+                prefix: prefix.to_string(),
+                context: format!("for {what} of kind \"{kind}\""),
+            }
+        }
+
+        /// The full key of `name`.
+        pub fn key(&self, name: &str) -> String {
+            format!("{}.{name}", self.prefix)
+        }
+
+        /// The value of a key this kind needs.
+        pub fn require<T>(&self, name: &str, value: Option<T>) -> Result<T, ConfigError> {
+            value.ok_or_else(|| {
+                ConfigError::new(
+                    self.key(name),
+                    Rule::Missing {
+                        context: self.context.clone(),
+                    },
+                )
+            })
+        }
+
+        /// A finite number this kind needs.
+        pub fn require_finite(&self, name: &str, value: Option<f64>) -> Result<f64, ConfigError> {
+            finite(&self.key(name), self.require(name, value)?)
+        }
+
+        /// A key this kind does not use must be absent.
+        pub fn forbid(&self, name: &str, present: bool) -> Result<(), ConfigError> {
+            if present {
+                Err(ConfigError::new(
+                    self.key(name),
+                    Rule::NotAllowed {
+                        context: self.context.clone(),
+                    },
+                ))
+            } else {
+                Ok(())
+            }
+        }
+    }
+
     /// Every element ≥ 0.
     pub fn non_negative_all(key: &str, values: &[f64]) -> Result<(), ConfigError> {
         for (i, v) in values.iter().enumerate() {

@@ -17,7 +17,8 @@
 //! τφ = Ixx v_φ − (Iyy − Izz) θ̇ψ̇, τθ = Iyy v_θ − (Izz − Ixx) φ̇ψ̇, τψ = Izz v_ψ − (Ixx − Iyy) φ̇θ̇,
 //! sent to the plant as generalised torques through the same actuator (S9).
 
-use super::inversion::tilt_command;
+use super::integrator::Integrator;
+use super::inversion::position_command;
 use super::{
     check_position_inputs, AttitudeController, AttitudeInput, CommandLimits, PositionCommand,
     PositionController,
@@ -175,10 +176,8 @@ pub struct BacksteppingPosition {
     vehicle: VehicleParams,
     gains: [AxisGains; 3],
     limits: CommandLimits,
-    step: f64,
-    integral_action: bool,
-    anti_windup: bool,
-    chi: Vector3<f64>,
+    /// χ = [χx, χy, χz] [m·s], integrated at Δt.
+    chi: Integrator,
 }
 
 impl BacksteppingPosition {
@@ -197,22 +196,19 @@ impl BacksteppingPosition {
             vehicle: *vehicle,
             gains: gains.position(integral_action)?,
             limits: *limits,
-            step: check::positive("timing.position_step_s", step)?,
-            integral_action,
-            anti_windup,
-            chi: Vector3::zeros(),
+            chi: Integrator::new("timing.position_step_s", step, integral_action, anti_windup)?,
         })
     }
 
     /// χ [m·s].
     pub fn integral(&self) -> &Vector3<f64> {
-        &self.chi
+        self.chi.value()
     }
 }
 
 impl PositionController for BacksteppingPosition {
     fn reset(&mut self) {
-        self.chi = Vector3::zeros();
+        self.chi.reset();
     }
 
     fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
@@ -220,7 +216,12 @@ impl PositionController for BacksteppingPosition {
         let e1 = r.position - m.position;
         let e1_dot = r.velocity - m.velocity;
         let v = Vector3::from_fn(|i, _| {
-            self.gains[i].desired_acceleration(e1[i], e1_dot[i], r.acceleration[i], self.chi[i])
+            self.gains[i].desired_acceleration(
+                e1[i],
+                e1_dot[i],
+                r.acceleration[i],
+                self.chi.value()[i],
+            )
         });
         let mass = self.vehicle.mass;
         let g = self.vehicle.gravity;
@@ -234,31 +235,19 @@ impl PositionController for BacksteppingPosition {
             thrust.max(THRUST_DIVISOR_FLOOR * mass * g)
         };
         let u_bar = Vector2::new(v.x, v.y) * (mass / divisor);
-        let tilt = tilt_command(u_bar, m.eta[2], self.limits.tilt_max);
-        let attitude = Vector3::new(tilt.roll, tilt.pitch, r.yaw);
-        // Guard: finite inputs can still overflow (huge gains or errors); a non-finite command
-        // is reported, never sent, and the integrals are not advanced on it.
-        if !(thrust.is_finite() && attitude.iter().all(|x| x.is_finite())) {
-            return Err(ControlError::NonFiniteOutput {
-                controller: POSITION,
-                what: "U1 or attitude command",
-            });
-        }
-        if self.integral_action {
-            if !(self.anti_windup && tilt.limited) {
-                self.chi.x += self.step * e1.x;
-                self.chi.y += self.step * e1.y;
-            }
-            if !(self.anti_windup && thrust_limited) {
-                self.chi.z += self.step * e1.z;
-            }
-        }
-        Ok(PositionCommand {
+        let command = position_command(
+            POSITION,
             thrust,
-            attitude,
             thrust_limited,
-            tilt_limited: tilt.limited,
-        })
+            u_bar,
+            m.eta[2],
+            r.yaw,
+            self.limits.tilt_max,
+        )?;
+        // χ after the control of this sample; anti-windup freezes χx, χy at the tilt limit and
+        // χz at the thrust limit (control.md §2).
+        self.chi.advance(&e1, command.limited_axes());
+        Ok(command)
     }
 }
 
@@ -267,10 +256,8 @@ impl PositionController for BacksteppingPosition {
 pub struct BacksteppingAttitude {
     inertia: Vector3<f64>,
     gains: [AxisGains; 3],
-    step: f64,
-    integral_action: bool,
-    anti_windup: bool,
-    chi: Vector3<f64>,
+    /// χ = [χφ, χθ, χψ] [rad·s], integrated at h_att.
+    chi: Integrator,
 }
 
 impl BacksteppingAttitude {
@@ -286,27 +273,29 @@ impl BacksteppingAttitude {
         Ok(Self {
             inertia: vehicle.inertia,
             gains: gains.attitude(integral_action)?,
-            step: check::positive("timing.attitude_step_s", h_att)?,
-            integral_action,
-            anti_windup,
-            chi: Vector3::zeros(),
+            chi: Integrator::new(
+                "timing.attitude_step_s",
+                h_att,
+                integral_action,
+                anti_windup,
+            )?,
         })
     }
 
     /// χ [rad·s].
     pub fn integral(&self) -> &Vector3<f64> {
-        &self.chi
+        self.chi.value()
     }
 
     /// Sets χ [rad·s] (for tests and warm starts).
     pub fn set_integral(&mut self, chi: Vector3<f64>) {
-        self.chi = chi;
+        self.chi.set(chi);
     }
 }
 
 impl AttitudeController for BacksteppingAttitude {
     fn reset(&mut self) {
-        self.chi = Vector3::zeros();
+        self.chi.reset();
     }
 
     fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError> {
@@ -316,7 +305,7 @@ impl AttitudeController for BacksteppingAttitude {
         e1[2] = wrap_angle(e1[2]);
         let e1_dot = r.eta_dot - input.eta_dot;
         let v = Vector3::from_fn(|i, _| {
-            self.gains[i].desired_acceleration(e1[i], e1_dot[i], r.eta_ddot[i], self.chi[i])
+            self.gains[i].desired_acceleration(e1[i], e1_dot[i], r.eta_ddot[i], self.chi.value()[i])
         });
         let (ixx, iyy, izz) = (self.inertia.x, self.inertia.y, self.inertia.z);
         let d = &input.eta_dot;
@@ -332,13 +321,8 @@ impl AttitudeController for BacksteppingAttitude {
                 what: "tau_eta",
             });
         }
-        if self.integral_action {
-            for i in 0..3 {
-                if !(self.anti_windup && input.torque_saturated[i]) {
-                    self.chi[i] += self.step * e1[i];
-                }
-            }
-        }
+        // Anti-windup (control.md §2): χ_i frozen while the actuator clamps body torque i.
+        self.chi.advance(&e1, input.torque_saturated);
         Ok(tau)
     }
 }

@@ -17,6 +17,7 @@
 //! Without integral action ω3 = 0 and σ ≡ 0 (a = ω2/ω1, b = 0).
 
 use super::filter::AttitudeReference;
+use super::integrator::Integrator;
 use super::{AttitudeController, AttitudeInput};
 use crate::error::{check, ConfigError, ControlError};
 use crate::model::kinematics::{attitude_error, EulerTrig};
@@ -126,12 +127,8 @@ impl HinfGains {
 pub struct HinfAttitude {
     gains: HinfGains,
     model: RotationalModel,
-    /// h_att [s].
-    step: f64,
-    integral_action: bool,
-    anti_windup: bool,
-    /// σ_η [rad·s].
-    sigma: Vector3<f64>,
+    /// σ_η [rad·s], integrated at h_att.
+    sigma: Integrator,
 }
 
 impl HinfAttitude {
@@ -147,10 +144,12 @@ impl HinfAttitude {
         Ok(Self {
             gains: HinfGains::new(tuning, integral_action)?,
             model: vehicle.rotational_model(),
-            step: check::positive("timing.attitude_step_s", h_att)?,
-            integral_action,
-            anti_windup,
-            sigma: Vector3::zeros(),
+            sigma: Integrator::new(
+                "timing.attitude_step_s",
+                h_att,
+                integral_action,
+                anti_windup,
+            )?,
         })
     }
 
@@ -161,18 +160,18 @@ impl HinfAttitude {
 
     /// σ_η [rad·s].
     pub fn integral(&self) -> &Vector3<f64> {
-        &self.sigma
+        self.sigma.value()
     }
 
     /// Sets σ_η [rad·s] (for tests and warm starts).
     pub fn set_integral(&mut self, sigma: Vector3<f64>) {
-        self.sigma = sigma;
+        self.sigma.set(sigma);
     }
 }
 
 impl AttitudeController for HinfAttitude {
     fn reset(&mut self) {
-        self.sigma = Vector3::zeros();
+        self.sigma.reset();
     }
 
     fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError> {
@@ -185,7 +184,7 @@ impl AttitudeController for HinfAttitude {
         let e_dot = input.eta_dot - r.eta_dot;
         let tau = self
             .gains
-            .torque(&terms, &input.eta_dot, r, &e, &e_dot, &self.sigma);
+            .torque(&terms, &input.eta_dot, r, &e, &e_dot, self.sigma.value());
         // Guard: finite inputs can still overflow (e.g. η̈r of 1e300); a non-finite torque is
         // reported as an error before σ is advanced, so the controller state stays clean.
         if !tau.iter().all(|v| v.is_finite()) {
@@ -194,15 +193,8 @@ impl AttitudeController for HinfAttitude {
                 what: "tau_eta",
             });
         }
-        if self.integral_action {
-            for i in 0..3 {
-                // Anti-windup (control.md §2): freeze σ_i while the actuator clamps body torque
-                // i, so the integral does not grow on an error the actuator cannot remove.
-                if !(self.anti_windup && input.torque_saturated[i]) {
-                    self.sigma[i] += self.step * e[i];
-                }
-            }
-        }
+        // Anti-windup (control.md §2): σ_i frozen while the actuator clamps body torque i.
+        self.sigma.advance(&e, input.torque_saturated);
         Ok(tau)
     }
 }

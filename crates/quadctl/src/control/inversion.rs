@@ -11,7 +11,9 @@
 //! Before inverting, ‖ū‖ is limited to sin(tilt_max), which bounds the total tilt
 //! acos(cθ cφ) = asin‖ū‖ ≤ tilt_max and keeps the square root and the arcsine in their domains.
 
-use nalgebra::Vector2;
+use super::PositionCommand;
+use crate::error::ControlError;
+use nalgebra::{Vector2, Vector3};
 
 /// The result of (S19) steps 2–3.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -44,6 +46,38 @@ pub fn tilt_command(u_bar: Vector2<f64>, psi: f64, tilt_max: f64) -> TiltCommand
         pitch: (c * u.x + s * u.y).atan2(cos_tilt),
         limited,
     }
+}
+
+/// (S19) steps 2–4, shared by both position controllers: `u_bar` tilt-limited and inverted
+/// with the measured yaw `psi` [rad], ψc = `yaw_ref` [rad] from the path, with the thrust U1 [N]
+/// already clamped by the controller.
+///
+/// Guard: a non-finite U1 (`clamp_thrust` maps ±∞ to NaN) or angle — finite inputs can still
+/// overflow with huge gains or errors — is an error, never a command; the caller then does not
+/// advance its integrals.
+pub(crate) fn position_command(
+    controller: &'static str,
+    thrust: f64,
+    thrust_limited: bool,
+    u_bar: Vector2<f64>,
+    psi: f64,
+    yaw_ref: f64,
+    tilt_max: f64,
+) -> Result<PositionCommand, ControlError> {
+    let tilt = tilt_command(u_bar, psi, tilt_max);
+    let attitude = Vector3::new(tilt.roll, tilt.pitch, yaw_ref);
+    if !(thrust.is_finite() && attitude.iter().all(|v| v.is_finite())) {
+        return Err(ControlError::NonFiniteOutput {
+            controller,
+            what: "U1 or attitude command",
+        });
+    }
+    Ok(PositionCommand {
+        thrust,
+        attitude,
+        thrust_limited,
+        tilt_limited: tilt.limited,
+    })
 }
 
 #[cfg(test)]

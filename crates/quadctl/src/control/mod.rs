@@ -22,6 +22,7 @@ pub mod cascade;
 pub mod esspc;
 pub mod filter;
 pub mod hinf;
+pub mod integrator;
 pub mod inversion;
 pub mod reference;
 
@@ -132,6 +133,14 @@ pub(crate) fn check_position_inputs(
         });
     }
     Ok(())
+}
+
+impl PositionCommand {
+    /// Which of the x, y, z channels hit a limit at this update (x and y: the tilt limit;
+    /// z: the thrust limit), for the anti-windup of the position integrals.
+    pub fn limited_axes(&self) -> [bool; 3] {
+        [self.tilt_limited, self.tilt_limited, self.thrust_limited]
+    }
 }
 
 /// An outer-loop controller: (measurement, path sample) → (U1, ηc), at Δt.

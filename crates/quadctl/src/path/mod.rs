@@ -13,7 +13,8 @@ pub mod pieces;
 pub use circle::Circle;
 pub use pieces::{PieceConfig, PieceKind, Pieces};
 
-use crate::error::{ConfigError, Rule};
+use crate::error::check::KindKeys;
+use crate::error::ConfigError;
 use nalgebra::Vector3;
 
 /// The reference at one instant.
@@ -133,23 +134,12 @@ impl PathConfig {
 
     /// Validates the table and builds the path; times are checked against the plant step `h`.
     pub fn build(&self, h: f64) -> Result<Box<dyn Path>, ConfigError> {
-        let not_allowed = |key: &str, present: bool, kind: &str| {
-            if present {
-                Err(ConfigError::new(
-                    format!("path.{key}"),
-                    Rule::NotAllowed {
-                        context: format!("by a path of kind \"{kind}\""),
-                    },
-                ))
-            } else {
-                Ok(())
-            }
-        };
         match self.kind {
             PathKind::Circle => {
-                not_allowed("start_m", self.start_m.is_some(), "circle")?;
-                not_allowed("start_yaw_rad", self.start_yaw_rad.is_some(), "circle")?;
-                not_allowed("piece", !self.piece.is_empty(), "circle")?;
+                let keys = KindKeys::new("path", "a path", "circle");
+                keys.forbid("start_m", self.start_m.is_some())?;
+                keys.forbid("start_yaw_rad", self.start_yaw_rad.is_some())?;
+                keys.forbid("piece", !self.piece.is_empty())?;
                 let r = self.resolved();
                 let circle = Circle {
                     center: r.center_m.unwrap_or_default(),
@@ -163,6 +153,7 @@ impl PathConfig {
                 Ok(Box::new(circle))
             }
             PathKind::Pieces => {
+                let keys = KindKeys::new("path", "a path", "pieces");
                 for (key, present) in [
                     ("center_m", self.center_m.is_some()),
                     ("radius_m", self.radius_m.is_some()),
@@ -171,16 +162,9 @@ impl PathConfig {
                     ("period_s", self.period_s.is_some()),
                     ("yaw_rad", self.yaw_rad.is_some()),
                 ] {
-                    not_allowed(key, present, "pieces")?;
+                    keys.forbid(key, present)?;
                 }
-                let start = self.start_m.ok_or_else(|| {
-                    ConfigError::new(
-                        "path.start_m",
-                        Rule::Missing {
-                            context: "for a path of kind \"pieces\"".into(),
-                        },
-                    )
-                })?;
+                let start = keys.require("start_m", self.start_m)?;
                 Ok(Box::new(Pieces::new(
                     Vector3::from(start),
                     self.start_yaw_rad.unwrap_or(0.0),

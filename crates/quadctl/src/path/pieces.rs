@@ -11,7 +11,8 @@
 //! comparing them with t_k = k h decides exactly as comparing k with n (see [`crate::grid`]).
 
 use super::{Path, PathSample};
-use crate::error::{check, ConfigError, Rule};
+use crate::error::check::{self, KindKeys};
+use crate::error::{ConfigError, Rule};
 use crate::grid;
 use nalgebra::{Vector2, Vector3};
 
@@ -166,33 +167,9 @@ impl Pieces {
         let mut yaw = start_yaw;
         let mut steps_so_far: u64 = 0;
         for (i, c) in configs.iter().enumerate() {
-            let key = |k: &str| format!("path.piece[{i}].{k}");
             let kind_name = format!("{:?}", c.kind).to_lowercase();
-            let context = format!("for a piece of kind \"{kind_name}\"");
-            let require = |k: &str, present: bool| {
-                if present {
-                    Ok(())
-                } else {
-                    Err(ConfigError::new(
-                        key(k),
-                        Rule::Missing {
-                            context: context.clone(),
-                        },
-                    ))
-                }
-            };
-            let forbid = |k: &str, present: bool| {
-                if present {
-                    Err(ConfigError::new(
-                        key(k),
-                        Rule::NotAllowed {
-                            context: context.clone(),
-                        },
-                    ))
-                } else {
-                    Ok(())
-                }
-            };
+            let keys = KindKeys::new(&format!("path.piece[{i}]"), "a piece", &kind_name);
+            let key = |k: &str| keys.key(k);
             check::positive(&key("duration_s"), c.duration_s)?;
             let n = grid::steps(&key("duration_s"), c.duration_s, h, "timing.plant_step_s")?;
             if n == 0 {
@@ -213,23 +190,21 @@ impl Pieces {
             let to = c.to_m.map(Vector3::from);
             let shape = match c.kind {
                 PieceKind::Hold | PieceKind::Step => {
-                    forbid("center_m", c.center_m.is_some())?;
-                    forbid("sweep_rad", c.sweep_rad.is_some())?;
+                    keys.forbid("center_m", c.center_m.is_some())?;
+                    keys.forbid("sweep_rad", c.sweep_rad.is_some())?;
                     if c.kind == PieceKind::Hold {
-                        forbid("to_m", to.is_some())?;
+                        keys.forbid("to_m", to.is_some())?;
                         Shape::Hold { at: point }
                     } else {
-                        require("to_m", to.is_some())?;
                         Shape::Hold {
-                            at: to.unwrap_or(point),
+                            at: keys.require("to_m", to)?,
                         }
                     }
                 }
                 PieceKind::Line | PieceKind::Smooth => {
-                    require("to_m", to.is_some())?;
-                    forbid("center_m", c.center_m.is_some())?;
-                    forbid("sweep_rad", c.sweep_rad.is_some())?;
-                    let to = to.unwrap_or(point);
+                    let to = keys.require("to_m", to)?;
+                    keys.forbid("center_m", c.center_m.is_some())?;
+                    keys.forbid("sweep_rad", c.sweep_rad.is_some())?;
                     if c.kind == PieceKind::Line {
                         Shape::Line { from: point, to }
                     } else {
@@ -237,12 +212,10 @@ impl Pieces {
                     }
                 }
                 PieceKind::Arc => {
-                    forbid("to_m", to.is_some())?;
-                    require("center_m", c.center_m.is_some())?;
-                    require("sweep_rad", c.sweep_rad.is_some())?;
-                    let center = Vector2::from(c.center_m.unwrap_or_default());
+                    keys.forbid("to_m", to.is_some())?;
+                    let center = Vector2::from(keys.require("center_m", c.center_m)?);
                     check::finite_all(&key("center_m"), center.as_slice())?;
-                    let sweep = check::finite(&key("sweep_rad"), c.sweep_rad.unwrap_or_default())?;
+                    let sweep = keys.require_finite("sweep_rad", c.sweep_rad)?;
                     let offset = point.xy() - center;
                     let radius = offset.norm();
                     if radius <= 1e-9 {

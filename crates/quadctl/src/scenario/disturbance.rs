@@ -1,7 +1,8 @@
 //! `[[disturbance]]` tables (S10): which keys each kind takes, their defaults, and the
 //! conversion of their times to plant steps.
 
-use crate::error::{check, ConfigError, Rule};
+use crate::error::check::{self, KindKeys};
+use crate::error::{ConfigError, Rule};
 use crate::grid;
 use crate::model::{Channel, Disturbance, Profile};
 
@@ -92,29 +93,9 @@ impl DisturbanceConfig {
 
     /// Validates the table (it is `disturbance[index]`) against the plant step `h` [s].
     pub fn build(&self, index: usize, h: f64) -> Result<Disturbance, ConfigError> {
-        let key = |k: &str| format!("disturbance[{index}].{k}");
         let kind = format!("{:?}", self.kind).to_lowercase();
-        let context = format!("for a disturbance of kind \"{kind}\"");
-        let required = |k: &str, v: Option<f64>| {
-            v.ok_or_else(|| {
-                ConfigError::new(
-                    key(k),
-                    Rule::Missing {
-                        context: context.clone(),
-                    },
-                )
-            })
-            .and_then(|v| check::finite(&key(k), v))
-        };
-        let forbid = |k: &str, v: Option<f64>| match v {
-            Some(_) => Err(ConfigError::new(
-                key(k),
-                Rule::NotAllowed {
-                    context: context.clone(),
-                },
-            )),
-            None => Ok(()),
-        };
+        let keys = KindKeys::new(&format!("disturbance[{index}]"), "a disturbance", &kind);
+        let key = |k: &str| keys.key(k);
         let start = grid::steps(
             &key("start_s"),
             self.start_s.unwrap_or(0.0),
@@ -135,32 +116,28 @@ impl DisturbanceConfig {
             Ok(e)
         };
         let profile = match self.kind {
-            DisturbanceKind::Step => {
-                forbid("end_s", self.end_s)?;
-                forbid("amplitude", self.amplitude)?;
-                forbid("frequency_hz", self.frequency_hz)?;
-                forbid("phase_rad", self.phase_rad)?;
-                Profile::Step {
-                    value: required("value", self.value)?,
-                    start,
-                }
-            }
-            DisturbanceKind::Pulse => {
-                forbid("amplitude", self.amplitude)?;
-                forbid("frequency_hz", self.frequency_hz)?;
-                forbid("phase_rad", self.phase_rad)?;
-                Profile::Pulse {
-                    value: required("value", self.value)?,
-                    start,
-                    end: end(required("end_s", self.end_s)?)?,
+            DisturbanceKind::Step | DisturbanceKind::Pulse => {
+                keys.forbid("amplitude", self.amplitude.is_some())?;
+                keys.forbid("frequency_hz", self.frequency_hz.is_some())?;
+                keys.forbid("phase_rad", self.phase_rad.is_some())?;
+                let value = keys.require_finite("value", self.value)?;
+                if self.kind == DisturbanceKind::Step {
+                    keys.forbid("end_s", self.end_s.is_some())?;
+                    Profile::Step { value, start }
+                } else {
+                    Profile::Pulse {
+                        value,
+                        start,
+                        end: end(keys.require_finite("end_s", self.end_s)?)?,
+                    }
                 }
             }
             DisturbanceKind::Sine => {
-                forbid("value", self.value)?;
-                let frequency_hz = required("frequency_hz", self.frequency_hz)?;
+                keys.forbid("value", self.value.is_some())?;
+                let frequency_hz = keys.require_finite("frequency_hz", self.frequency_hz)?;
                 check::non_negative(&key("frequency_hz"), frequency_hz)?;
                 Profile::Sine {
-                    amplitude: required("amplitude", self.amplitude)?,
+                    amplitude: keys.require_finite("amplitude", self.amplitude)?,
                     frequency_hz,
                     phase_rad: check::finite(&key("phase_rad"), self.phase_rad.unwrap_or(0.0))?,
                     start,

@@ -21,7 +21,8 @@ pub mod prediction;
 
 pub use axis::{AxisDesign, AxisMpc, Terminal};
 
-use super::inversion::tilt_command;
+use super::integrator::Integrator;
+use super::inversion::position_command;
 use super::reference::{reference_inputs, ReferenceThrust};
 use super::{check_position_inputs, CommandLimits, PositionCommand, PositionController};
 use crate::error::{check, ConfigError, ControlError};
@@ -106,16 +107,12 @@ pub struct Esspc {
     vehicle: VehicleParams,
     reference_thrust: ReferenceThrust,
     limits: CommandLimits,
-    /// Δt [s].
-    step: f64,
-    integral_action: bool,
-    anti_windup: bool,
     height: AxisMpc,
     x_axis: AxisMpc,
     /// `None`: the y axis shares the x axis's model (equal tunings).
     y_axis: Option<AxisMpc>,
-    /// [σx, σy, σz] [m·s].
-    sigma: Vector3<f64>,
+    /// [σx, σy, σz] [m·s], integrated at Δt.
+    sigma: Integrator,
 }
 
 impl Esspc {
@@ -173,13 +170,10 @@ impl Esspc {
             vehicle: *vehicle,
             reference_thrust: tuning.reference_thrust,
             limits: *limits,
-            step,
-            integral_action,
-            anti_windup,
             height,
             x_axis,
             y_axis,
-            sigma: Vector3::zeros(),
+            sigma: Integrator::new("timing.position_step_s", step, integral_action, anti_windup)?,
         })
     }
 
@@ -200,7 +194,7 @@ impl Esspc {
 
     /// [σx, σy, σz] [m·s].
     pub fn integral(&self) -> &Vector3<f64> {
-        &self.sigma
+        self.sigma.value()
     }
 
     /// The x–y moves for scale β and the two axis states.
@@ -218,7 +212,7 @@ impl Esspc {
 
 impl PositionController for Esspc {
     fn reset(&mut self) {
-        self.sigma = Vector3::zeros();
+        self.sigma.reset();
     }
 
     fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
@@ -227,7 +221,7 @@ impl PositionController for Esspc {
         let e = m.position - r.position;
         let e_dot = m.velocity - r.velocity;
         let n = self.height.states();
-        let s = &self.sigma;
+        let s = *self.sigma.value();
 
         // 1. Height: B_z = Δt cθcφ / m e2 → β = cθcφ of the measured attitude.
         let cos_tilt = m.eta[0].cos() * m.eta[1].cos();
@@ -243,33 +237,18 @@ impl PositionController for Esspc {
         let u_bar = Vector2::new(refs.ux + u_x, refs.uy + u_y);
 
         // 3–4. Tilt limit, inversion with the measured ψ; ψc from the path.
-        let tilt = tilt_command(u_bar, m.eta[2], self.limits.tilt_max);
-        let attitude = Vector3::new(tilt.roll, tilt.pitch, r.yaw);
-        // Guard: a non-finite U1 (clamp_thrust maps ±∞ to NaN) or angle is an error, and the
-        // integrals below are not advanced on it.
-        if !(thrust.is_finite() && attitude.iter().all(|v| v.is_finite())) {
-            return Err(ControlError::NonFiniteOutput {
-                controller: NAME,
-                what: "U1 or attitude command",
-            });
-        }
-
-        // Integrals after the control of this sample (S13); anti-windup freezes an integrator
-        // whose channel hit its limit at this update (control.md §2).
-        if self.integral_action {
-            if !(self.anti_windup && thrust_limited) {
-                self.sigma.z += self.step * e.z;
-            }
-            if !(self.anti_windup && tilt.limited) {
-                self.sigma.x += self.step * e.x;
-                self.sigma.y += self.step * e.y;
-            }
-        }
-        Ok(PositionCommand {
+        let command = position_command(
+            NAME,
             thrust,
-            attitude,
             thrust_limited,
-            tilt_limited: tilt.limited,
-        })
+            u_bar,
+            m.eta[2],
+            r.yaw,
+            self.limits.tilt_max,
+        )?;
+        // σ after the control of this sample (S13); anti-windup freezes σz at the thrust limit
+        // and σx, σy at the tilt limit (control.md §2).
+        self.sigma.advance(&e, command.limited_axes());
+        Ok(command)
     }
 }

@@ -355,29 +355,30 @@ fn print_summary(results: &report::Results, dir: &Path, started: Instant) {
         started.elapsed().as_secs_f64(),
         dir.join("report.md").display()
     );
-    let names = ["x", "y", "z", "φ", "θ", "ψ"];
-    println!("Table 1 (ISE)      MPC+H∞   backstepping  reduction   (paper)");
-    for ((_, r), n) in results.table_ise().iter().zip(names) {
-        println!(
-            "  {n:<3} {:>14} {:>14} {:>10}  ({})",
-            report::num(r.mpc_hinf),
-            report::num(r.backstepping),
-            report::pct(r.reduction_pct),
-            report::pct(r.paper_reduction_pct)
-        );
-    }
-    let inputs = ["U1", "τφ", "τθ", "τψ"];
-    println!("Table 2 (IADU)     MPC+H∞   backstepping  reduction   (paper)");
-    for ((_, r), n) in results.table_iadu().iter().zip(inputs) {
-        println!(
-            "  {n:<3} {:>14} {:>14} {:>10}  ({})",
-            report::num(r.mpc_hinf),
-            report::num(r.backstepping),
-            report::pct(r.reduction_pct),
-            report::pct(r.paper_reduction_pct)
-        );
-    }
+    print_table(
+        "Table 1 (ISE)",
+        &["x", "y", "z", "φ", "θ", "ψ"],
+        &results.table_ise(),
+    );
+    print_table(
+        "Table 2 (IADU)",
+        &["U1", "τφ", "τθ", "τψ"],
+        &results.table_iadu(),
+    );
     for c in results.claims() {
         println!("  [{}] {}", c.verdict, c.claim);
+    }
+}
+
+fn print_table(title: &str, names: &[&str], rows: &[(&'static str, report::TableRow)]) {
+    println!("{title:<18} MPC+H∞   backstepping  reduction   (paper)");
+    for ((_, r), n) in rows.iter().zip(names) {
+        println!(
+            "  {n:<3} {:>14} {:>14} {:>10}  ({})",
+            report::num(r.mpc_hinf),
+            report::num(r.backstepping),
+            report::pct(r.reduction_pct),
+            report::pct(r.paper_reduction_pct)
+        );
     }
 }

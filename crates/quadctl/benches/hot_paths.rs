@@ -15,31 +15,15 @@ use quadctl::control::{
     HinfAttitude, HinfTuning, PositionController,
 };
 use quadctl::model::{
-    AppliedInput, Measurement, Plant, PlantParams, PlantState, Saturation, VehicleParams, Wrench,
+    AppliedInput, Plant, PlantParams, PlantState, Saturation, VehicleParams, Wrench,
 };
-use quadctl::path::PathSample;
-use quadctl::scenario::Scenario;
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+use common::{measurement, sample};
 
 fn main() {
     divan::main();
-}
-
-fn measurement() -> Measurement {
-    Measurement {
-        position: Vector3::new(0.1, 0.45, 0.9),
-        velocity: Vector3::new(0.05, -0.1, 0.2),
-        eta: Vector3::new(0.05, -0.08, 0.4),
-        eta_dot: Vector3::new(0.1, 0.2, -0.05),
-    }
-}
-
-fn sample() -> PathSample {
-    PathSample {
-        position: Vector3::new(0.5, 0.0, 1.0),
-        velocity: Vector3::new(0.0, 0.078, 0.0),
-        acceleration: Vector3::new(-0.012, 0.0, 0.049),
-        yaw: 0.0,
-    }
 }
 
 fn esspc() -> Esspc {
@@ -135,10 +119,7 @@ fn plant_rk4_step(b: Bencher) {
 /// the per-update wall-clock measurement of metrics.md.
 #[divan::bench(args = [false, true], sample_count = 20)]
 fn circle_run(b: Bencher, measure_control_time: bool) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/circle.toml");
-    let text = std::fs::read_to_string(path).unwrap();
-    let scenario: Scenario = toml::from_str(&text).unwrap();
-    let mut sim = scenario.build().unwrap();
+    let mut sim = common::builtin("circle").build().unwrap();
     sim.measure_control_time = measure_control_time;
     b.bench_local(|| black_box(sim.run()));
 }

@@ -224,6 +224,36 @@ pub mod check {
         }
     }
 
+    /// A count in [min, max]; `max_name` says what the maximum is in the message.
+    pub fn count_in(
+        key: &str,
+        value: usize,
+        min: usize,
+        max: usize,
+        max_name: &str,
+    ) -> Result<usize, ConfigError> {
+        if value < min {
+            Err(ConfigError::new(
+                key,
+                Rule::TooSmall {
+                    value: value as i64,
+                    min: min as i64,
+                },
+            ))
+        } else if value > max {
+            Err(ConfigError::new(
+                key,
+                Rule::TooLarge {
+                    value: value as i64,
+                    max: max as i64,
+                    max_name: max_name.to_string(),
+                },
+            ))
+        } else {
+            Ok(value)
+        }
+    }
+
     /// Every element ≥ 0.
     pub fn non_negative_all(key: &str, values: &[f64]) -> Result<(), ConfigError> {
         for (i, v) in values.iter().enumerate() {

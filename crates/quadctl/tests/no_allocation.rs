@@ -13,9 +13,8 @@ use quadctl::control::{
     EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionController,
 };
 use quadctl::model::{
-    ActuatorLimits, EulerTrig, Measurement, Plant, PlantParams, PlantState, VehicleParams, Wrench,
+    ActuatorLimits, EulerTrig, Plant, PlantParams, PlantState, VehicleParams, Wrench,
 };
-use quadctl::path::PathSample;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -49,29 +48,11 @@ fn allocations<R>(f: impl FnOnce() -> R) -> (u64, R) {
     (ALLOCATIONS.with(Cell::get) - before, r)
 }
 
-fn measurement() -> Measurement {
-    Measurement {
-        position: Vector3::new(0.1, 0.45, 0.9),
-        velocity: Vector3::new(0.05, -0.1, 0.2),
-        eta: Vector3::new(0.05, -0.08, 0.4),
-        eta_dot: Vector3::new(0.1, 0.2, -0.05),
-    }
-}
-
-fn sample() -> PathSample {
-    PathSample {
-        position: Vector3::new(0.5, 0.0, 1.0),
-        velocity: Vector3::new(0.0, 0.078, 0.0),
-        acceleration: Vector3::new(-0.012, 0.0, 0.049),
-        yaw: 0.0,
-    }
-}
-
 #[test]
 fn controller_steps_allocate_nothing() {
     let v = VehicleParams::paper();
     let limits = CommandLimits::default();
-    let (m, r) = (measurement(), sample());
+    let (m, r) = (common::measurement(), common::sample());
     let input = AttitudeInput {
         eta: m.eta,
         eta_dot: m.eta_dot,

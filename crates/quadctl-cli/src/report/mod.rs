@@ -282,42 +282,16 @@ impl Results<'_> {
             });
         }
         if let Some((m, b)) = self.stretches() {
-            let iadu = self.table_iadu();
-            let lower = iadu
-                .iter()
-                .filter(|(_, r)| r.mpc_hinf < r.backstepping)
-                .count();
-            out.push(Claim {
-                claim: "Smoother control: lower IADU than backstepping on every input (stretches, Table 2)".into(),
-                verdict: verdict(lower == iadu.len()),
-                evidence: format!(
-                    "lower on {lower} of {}: {}",
-                    iadu.len(),
-                    iadu.iter()
-                        .zip(INPUT_NAMES)
-                        .map(|((_, r), n)| format!("{n} {} vs {} ({})", num(r.mpc_hinf), num(r.backstepping), pct(r.reduction_pct)))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            });
-            let ise = self.table_ise();
-            let lower = ise
-                .iter()
-                .filter(|(_, r)| r.mpc_hinf < r.backstepping)
-                .count();
-            out.push(Claim {
-                claim: "Lower accumulated error: lower ISE than backstepping on every coordinate (stretches, Table 1)".into(),
-                verdict: verdict(lower == ise.len()),
-                evidence: format!(
-                    "lower on {lower} of {}: {}",
-                    ise.len(),
-                    ise.iter()
-                        .zip(COORDINATE_NAMES)
-                        .map(|((_, r), n)| format!("{n} {} vs {} ({})", num(r.mpc_hinf), num(r.backstepping), pct(r.reduction_pct)))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            });
+            out.push(lower_everywhere(
+                "Smoother control: lower IADU than backstepping on every input (stretches, Table 2)",
+                &self.table_iadu(),
+                &INPUT_NAMES,
+            ));
+            out.push(lower_everywhere(
+                "Lower accumulated error: lower ISE than backstepping on every coordinate (stretches, Table 1)",
+                &self.table_ise(),
+                &COORDINATE_NAMES,
+            ));
             let first_gust = self
                 .runs
                 .iter()
@@ -596,6 +570,36 @@ impl Results<'_> {
             });
         }
         d
+    }
+}
+
+/// The claim that the proposed structure is lower than the baseline on every row of `table`.
+fn lower_everywhere(claim: &str, table: &[(&'static str, TableRow)], names: &[&str]) -> Claim {
+    let lower = table
+        .iter()
+        .filter(|(_, r)| r.mpc_hinf < r.backstepping)
+        .count();
+    let rows = table
+        .iter()
+        .zip(names)
+        .map(|((_, r), n)| {
+            format!(
+                "{n} {} vs {} ({})",
+                num(r.mpc_hinf),
+                num(r.backstepping),
+                pct(r.reduction_pct)
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    Claim {
+        claim: claim.to_string(),
+        verdict: if lower == table.len() {
+            "reproduced"
+        } else {
+            "not reproduced"
+        },
+        evidence: format!("lower on {lower} of {}: {rows}", table.len()),
     }
 }
 

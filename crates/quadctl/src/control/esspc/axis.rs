@@ -21,7 +21,7 @@
 
 use super::dare::{solve_dare, DareError};
 use super::prediction::prediction_matrices;
-use crate::error::{ConfigError, ControlError, Rule};
+use crate::error::{check, ConfigError, ControlError, Rule};
 use nalgebra::{Cholesky, DMatrix, DVector};
 
 /// `controller.esspc.terminal`: the terminal weight P of (S16).
@@ -84,44 +84,20 @@ impl AxisMpc {
     /// Builds the axis: A, b, Q, P (DARE or 0), F, G₀, H₀, L₀.
     pub fn new(d: &AxisDesign) -> Result<Self, ConfigError> {
         let key = |k: &str| format!("{}.{k}", d.key);
-        if d.horizon < 1 {
-            return Err(ConfigError::new(
-                key("horizon"),
-                Rule::TooSmall {
-                    value: d.horizon as i64,
-                    min: 1,
-                },
-            ));
-        }
-        if d.horizon > MAX_HORIZON {
-            return Err(ConfigError::new(
-                key("horizon"),
-                Rule::TooLarge {
-                    value: d.horizon as i64,
-                    max: MAX_HORIZON as i64,
-                    max_name: "the largest supported horizon".into(),
-                },
-            ));
-        }
-        if d.control_horizon < 1 {
-            return Err(ConfigError::new(
-                key("control_horizon"),
-                Rule::TooSmall {
-                    value: d.control_horizon as i64,
-                    min: 1,
-                },
-            ));
-        }
-        if d.control_horizon > d.horizon {
-            return Err(ConfigError::new(
-                key("control_horizon"),
-                Rule::TooLarge {
-                    value: d.control_horizon as i64,
-                    max: d.horizon as i64,
-                    max_name: key("horizon"),
-                },
-            ));
-        }
+        check::count_in(
+            &key("horizon"),
+            d.horizon,
+            1,
+            MAX_HORIZON,
+            "the largest supported horizon",
+        )?;
+        check::count_in(
+            &key("control_horizon"),
+            d.control_horizon,
+            1,
+            d.horizon,
+            &key("horizon"),
+        )?;
         let n = if d.integral { 3 } else { 2 };
         let dt = d.step;
         let a = if d.integral {

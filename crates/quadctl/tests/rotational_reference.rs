@@ -124,6 +124,17 @@ proptest! {
     }
 
     #[test]
+    fn diagonal_closed_form_equals_the_general_formula(eta in angles(), eta_dot in rates(),
+                                                       jx in 0.002..0.01f64, jz in 0.002..0.02f64) {
+        let model = RotationalModel::diagonal(&Vector3::new(jx, 0.005, jz));
+        let trig = EulerTrig::new(&eta);
+        let fast = model.terms(&trig, &eta_dot);
+        let general = model.general_terms(&trig, &eta_dot);
+        prop_assert!((fast.mass - general.mass).amax() < 1e-17);
+        prop_assert!((fast.coriolis - general.coriolis).amax() < 1e-15);
+    }
+
+    #[test]
     fn m_dot_matches_finite_difference_of_m(eta in angles(), eta_dot in rates()) {
         let model = RotationalModel::new(Matrix3::new(0.004, -2e-4, -4e-4, -2e-4, 0.004, -3e-4, -4e-4, -3e-4, 0.0084));
         let d = 1e-6;

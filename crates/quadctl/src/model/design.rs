@@ -29,6 +29,9 @@ use nalgebra::{Matrix3, Vector3};
 pub struct RotationalModel {
     /// Inertia tensor J in the body frame [kg·m²]. Diagonal for the design model.
     inertia: Matrix3<f64>,
+    /// [Ixx, Iyy, Izz] when J is diagonal: then the printed entries of (S4)–(S5) are used, a
+    /// fifth of the arithmetic of the general formula (this is the controllers' hot path).
+    diagonal: Option<Vector3<f64>>,
 }
 
 /// M and C evaluated at one (η, η̇).
@@ -43,7 +46,11 @@ pub struct RotationalTerms {
 impl RotationalModel {
     /// The model of an inertia tensor J [kg·m²] (the caller guarantees symmetry).
     pub fn new(inertia: Matrix3<f64>) -> Self {
-        Self { inertia }
+        let off_diagonal_zero = (0..3).all(|i| (0..3).all(|j| i == j || inertia[(i, j)] == 0.0));
+        Self {
+            inertia,
+            diagonal: off_diagonal_zero.then(|| inertia.diagonal()),
+        }
     }
 
     /// The model of the diagonal J = diag(Ixx, Iyy, Izz) [kg·m²] of the design model.
@@ -83,9 +90,19 @@ impl RotationalModel {
         d_phi * eta_dot[0] + d_theta * eta_dot[1]
     }
 
-    /// M(η) and the Christoffel C(η, η̇) of (S5), in one pass.
+    /// M(η) and the Christoffel C(η, η̇) of (S5), in one pass: by the printed entries of (S4)
+    /// and (S5) for a diagonal J, by the general formula otherwise.
     #[inline]
     pub fn terms(&self, trig: &EulerTrig, eta_dot: &Vector3<f64>) -> RotationalTerms {
+        match self.diagonal {
+            Some(j) => diagonal_terms(&j, trig, eta_dot),
+            None => self.general_terms(trig, eta_dot),
+        }
+    }
+
+    /// M and C by the general formula C = ½(Ṁ + V − Vᵀ), valid for any J (module docs).
+    #[inline]
+    pub fn general_terms(&self, trig: &EulerTrig, eta_dot: &Vector3<f64>) -> RotationalTerms {
         let (mass, d_phi, d_theta) = self.mass_and_partials(trig);
         let m_dot = d_phi * eta_dot[0] + d_theta * eta_dot[1];
         let v_phi = d_phi * eta_dot;
@@ -120,6 +137,47 @@ impl RotationalModel {
             .cholesky()
             .map(|c| c.solve(&(tau_eta - t.coriolis * eta_dot)))
     }
+}
+
+/// M (S4) and the Christoffel C (S5) of a diagonal J = diag(Ixx, Iyy, Izz), entry by entry as
+/// the spec prints them (a = Iyy − Izz).
+#[inline]
+fn diagonal_terms(j: &Vector3<f64>, t: &EulerTrig, eta_dot: &Vector3<f64>) -> RotationalTerms {
+    let (ixx, iyy, izz) = (j.x, j.y, j.z);
+    let (sf, cf, st, ct) = (t.s_phi, t.c_phi, t.s_theta, t.c_theta);
+    let (fd, td, pd) = (eta_dot.x, eta_dot.y, eta_dot.z);
+    let a = iyy - izz;
+    let (sf2, cf2, ct2) = (sf * sf, cf * cf, ct * ct);
+    let sfcf = sf * cf;
+    let c2f = cf2 - sf2;
+    let m13 = -ixx * st;
+    let m23 = a * sfcf * ct;
+    let mass = Matrix3::new(
+        ixx,
+        0.0,
+        m13,
+        0.0,
+        iyy * cf2 + izz * sf2,
+        m23,
+        m13,
+        m23,
+        ixx * st * st + iyy * sf2 * ct2 + izz * cf2 * ct2,
+    );
+    let h_plus = 0.5 * ct * (ixx + a * c2f);
+    let h_minus = 0.5 * ct * (ixx - a * c2f);
+    let k = st * ct * (ixx - iyy * sf2 - izz * cf2);
+    let coriolis = Matrix3::new(
+        0.0,
+        a * sfcf * td - h_plus * pd,
+        -h_plus * td - a * sfcf * ct2 * pd,
+        -a * sfcf * td + h_plus * pd,
+        -a * sfcf * fd,
+        h_plus * fd - k * pd,
+        -h_minus * td + a * sfcf * ct2 * pd,
+        -h_minus * fd - a * sfcf * st * td + k * pd,
+        a * sfcf * ct2 * fd + k * td,
+    );
+    RotationalTerms { mass, coriolis }
 }
 
 /// τ_η = Wᵀ τ_b (S6): the generalised torque of a body torque [N·m].

@@ -6,7 +6,7 @@ pub mod termination;
 pub mod timing;
 pub mod trace;
 
-pub use runner::{ControlTimes, RunOutput, Simulation};
+pub use runner::{ControlTimes, RunOutput, Simulation, ATTITUDE_TIMING_EVERY};
 pub use termination::{DivergenceReason, Termination, ValidityLimits};
 pub use timing::Timing;
 pub use trace::{Trace, TraceRow};

@@ -22,6 +22,12 @@ use crate::path::{Path, PathSample};
 use nalgebra::Vector3;
 use std::time::Instant;
 
+/// Every position update is timed, and every n-th attitude update: two clock reads cost
+/// ≈ 50 ns, a tenth of a whole plant step, so timing all 40 000 inner updates of a circle run
+/// would slow it by ~12 %; one in 8 still gives 5 000 samples for the median and p99 of
+/// metrics.md.
+pub const ATTITUDE_TIMING_EVERY: u64 = 8;
+
 /// Everything a run needs, built from a scenario or by hand.
 #[derive(Debug)]
 pub struct Simulation {
@@ -41,7 +47,8 @@ pub struct Simulation {
     pub initial: PlantState,
     /// The validity set (S11).
     pub limits: ValidityLimits,
-    /// Measure the wall time of each controller update (metrics.md "control time").
+    /// Measure the wall time of the controller updates (metrics.md "control time"): every
+    /// position update and every [`ATTITUDE_TIMING_EVERY`]-th attitude update.
     pub measure_control_time: bool,
 }
 
@@ -50,7 +57,7 @@ pub struct Simulation {
 pub struct ControlTimes {
     /// One entry per position update.
     pub position_us: Vec<f64>,
-    /// One entry per attitude update.
+    /// One entry per timed attitude update (every [`ATTITUDE_TIMING_EVERY`]-th).
     pub attitude_us: Vec<f64>,
 }
 
@@ -139,7 +146,9 @@ impl Simulation {
             }
             let attitude_update = k % timing.attitude_every == 0;
             if failure.is_none() && attitude_update {
-                let start = self.measure_control_time.then(Instant::now);
+                let timed = self.measure_control_time
+                    && (k / timing.attitude_every).is_multiple_of(ATTITUDE_TIMING_EVERY);
+                let start = timed.then(Instant::now);
                 let (reference, result) = self.controller.attitude_update(
                     &m,
                     &held.position.attitude,

@@ -59,8 +59,7 @@ pub fn read_source(spec: &str) -> Result<Source, InputError> {
             ));
         }
     }
-    let bytes =
-        std::fs::read(spec).map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
+    let bytes = read_bounded(spec)?;
     let text = String::from_utf8(bytes).map_err(|e| {
         error(
             spec,
@@ -74,6 +73,33 @@ pub fn read_source(spec: &str) -> Result<Source, InputError> {
         name: spec.to_string(),
         text,
     })
+}
+
+/// Largest scenario file read (a scenario is a few kB; this refuses `/dev/zero` and the like).
+const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// The bytes of a regular file of at most [`MAX_FILE_BYTES`] (a FIFO or a device would block
+/// or never end).
+fn read_bounded(spec: &str) -> Result<Vec<u8>, InputError> {
+    use std::io::Read;
+    let meta =
+        std::fs::metadata(spec).map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
+    if !meta.is_file() {
+        return Err(error(spec, "cannot read the file: not a regular file"));
+    }
+    let file =
+        std::fs::File::open(spec).map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(error(
+            spec,
+            format!("the file is larger than {} MiB", MAX_FILE_BYTES >> 20),
+        ));
+    }
+    Ok(bytes)
 }
 
 /// One segment of a `--set` key path.
@@ -232,46 +258,108 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, InputError> {
     for s in sets {
         apply_set(&mut doc, s)?;
     }
-    let scenario: Scenario =
-        serde_path_to_error::deserialize(toml::Value::Table(doc)).map_err(|e| {
-            let mut key = key_of(e.path());
-            // toml's own message; its "in `…`" suffix is dropped, the path above is exact.
-            let mut rule = e.inner().message().trim_end().to_string();
-            if let Some(field) = rule
-                .strip_prefix("missing field `")
-                .and_then(|r| r.strip_suffix('`'))
-            {
-                key = if key.is_empty() {
-                    field.to_string()
-                } else {
-                    format!("{key}.{field}")
-                };
-                rule = "is required".to_string();
-            }
-            let from_set = sets
-                .iter()
-                .find(|s| s.split_once('=').is_some_and(|(k, _)| normalise(k) == key));
-            let where_ = match from_set {
-                Some(s) => format!(" (set by --set {s})"),
-                None => String::new(),
-            };
-            if key.is_empty() {
-                error(name, format!("{rule}{where_}"))
-            } else {
-                error(name, format!("{key}: {rule}{where_}"))
-            }
-        })?;
-    scenario.build().map_err(|e| {
+    let with_set = |key: &str, message: String| {
+        // A `--set` whose key is this key, or lies inside or around it, is named too.
         let from_set = sets.iter().find(|s| {
-            s.split_once('=')
-                .is_some_and(|(k, _)| normalise(k) == e.key)
+            s.split_once('=').is_some_and(|(k, _)| {
+                let k = normalise(k);
+                !key.is_empty()
+                    && (k == key
+                        || k.starts_with(&format!("{key}."))
+                        || key.starts_with(&format!("{k}.")))
+            })
         });
         match from_set {
-            Some(s) => error(name, format!("{e} (set by --set {s})")),
-            None => error(name, e.to_string()),
+            Some(s) => error(name, format!("{message} (set by --set {s})")),
+            None => error(name, message),
+        }
+    };
+    let document = toml::Value::Table(doc);
+    let scenario: Scenario = serde_path_to_error::deserialize(document.clone()).map_err(|e| {
+        let mut key = key_of(e.path());
+        // toml's own message; its "in `…`" suffix is dropped, the path above is exact.
+        let mut rule = e.inner().message().trim_end().to_string();
+        if let Some(field) = rule
+            .strip_prefix("missing field `")
+            .and_then(|r| r.strip_suffix('`'))
+        {
+            key = join(&key, field);
+            rule = "is required".to_string();
+        } else if rule.contains("expected string only") {
+            // A word was expected (an enum such as `kind`): say which words.
+            rule = match enum_words(&document, &key) {
+                Some(words) => format!("must be one of the words {words} (a quoted string)"),
+                None => "must be a word (a quoted string)".to_string(),
+            };
+        }
+        if key.is_empty() {
+            error(name, rule)
+        } else {
+            with_set(&key, format!("{key}: {rule}"))
         }
     })?;
+    // serde fills a struct from an array as readily as from a table (`plant = [2.0]` would set
+    // `mass_scale`): every table of the scenario must be a table in the file too.
+    let resolved = toml::Value::try_from(&scenario)
+        .map_err(|e| error(name, format!("cannot check the scenario's tables: {e}")))?;
+    if let Some((key, found)) = table_shape_mismatch(&document, &resolved, "") {
+        return Err(with_set(
+            &key,
+            format!("{key}: must be a table, got {found}"),
+        ));
+    }
+    scenario
+        .build()
+        .map_err(|e| with_set(&e.key, e.to_string()))?;
     Ok(scenario)
+}
+
+/// `parent.child`, or `child` at the top.
+fn join(parent: &str, child: &str) -> String {
+    if parent.is_empty() {
+        child.to_string()
+    } else {
+        format!("{parent}.{child}")
+    }
+}
+
+/// The first place where `resolved` has a table but the file has something else.
+fn table_shape_mismatch(
+    file: &toml::Value,
+    resolved: &toml::Value,
+    key: &str,
+) -> Option<(String, &'static str)> {
+    match (file, resolved) {
+        (toml::Value::Table(f), toml::Value::Table(r)) => r.iter().find_map(|(k, rv)| {
+            f.get(k)
+                .and_then(|fv| table_shape_mismatch(fv, rv, &join(key, k)))
+        }),
+        (toml::Value::Array(f), toml::Value::Array(r)) => f
+            .iter()
+            .zip(r)
+            .enumerate()
+            .find_map(|(i, (fv, rv))| table_shape_mismatch(fv, rv, &format!("{key}[{i}]"))),
+        (f, toml::Value::Table(_)) => Some((key.to_string(), f.type_str())),
+        _ => None,
+    }
+}
+
+/// The words an enum key accepts, found by asking serde with a word that is none of them.
+fn enum_words(document: &toml::Value, key: &str) -> Option<String> {
+    let path = parse_key_path(key)?;
+    let mut probe = document.clone();
+    let mut here = &mut probe;
+    for seg in &path {
+        here = match seg {
+            Segment::Key(k) => here.as_table_mut()?.get_mut(k)?,
+            Segment::Index(i) => here.as_array_mut()?.get_mut(*i)?,
+        };
+    }
+    *here = toml::Value::String("\u{1}".into());
+    let e = serde_path_to_error::deserialize::<_, Scenario>(probe).err()?;
+    let message = e.inner().message().to_string();
+    let words = message.split_once("expected ")?.1.trim().to_string();
+    Some(words.trim_start_matches("one of ").to_string())
 }
 
 /// `disturbance.0.value` and `disturbance[0].value` as the latter.

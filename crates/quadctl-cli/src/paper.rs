@@ -62,6 +62,14 @@ pub struct Finished {
     pub metrics: Metrics,
 }
 
+/// The keys the grid varies (they cannot be overridden with `paper --set`).
+pub const GRID_KEYS: [&str; 4] = [
+    "plant.mass_scale",
+    "plant.inertia_scale",
+    "controller.integral_action",
+    "controller.kind",
+];
+
 /// The grid of scenarios.md, in report order.
 pub fn grid() -> Vec<GridRun> {
     let mut runs = Vec::new();
@@ -157,6 +165,19 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
     let started = Instant::now();
     let dir = out.unwrap_or_else(|| Path::new("out").join("paper"));
     let grid = grid();
+    // The grid itself sets these keys; an override would mislabel its runs and tables.
+    for set in sets {
+        let key = set.split_once('=').map_or(set.as_str(), |(k, _)| k).trim();
+        if GRID_KEYS.contains(&key) {
+            return Err(Failure {
+                code: 2,
+                message: format!(
+                    "--set {set}: `{key}` is set by the paper grid itself ({}); run `quadctl run` for other combinations",
+                    GRID_KEYS.join(", ")
+                ),
+            });
+        }
+    }
     // Every scenario is loaded and validated before anything runs.
     let scenarios = grid
         .iter()

@@ -64,22 +64,24 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
             plot::render::write(f, &dir).map_err(output_failure)?;
         }
     }
+    let n = crate::report::num;
     let ise = m.ise;
+    let iadu = m.iadu;
     println!(
-        "{} with {}: {}\n  ISE  x {:.4}  y {:.4}  z {:.4}  φ {:.4}  θ {:.4}  ψ {:.4}\n  IADU U1 {:.4}  τφ {:.4}  τθ {:.4}  τψ {:.4}\n  files in {}",
+        "{} with {}: {}\n  ISE  x {}  y {}  z {}  φ {}  θ {}  ψ {}\n  IADU U1 {}  τφ {}  τθ {}  τψ {}\n  files in {}",
         s.name,
         s.controller.kind.name(),
         run.termination,
-        ise.x,
-        ise.y,
-        ise.z,
-        ise.phi,
-        ise.theta,
-        ise.psi,
-        m.iadu.thrust,
-        m.iadu.tau_phi,
-        m.iadu.tau_theta,
-        m.iadu.tau_psi,
+        n(ise.x),
+        n(ise.y),
+        n(ise.z),
+        n(ise.phi),
+        n(ise.theta),
+        n(ise.psi),
+        n(iadu.thrust),
+        n(iadu.tau_phi),
+        n(iadu.tau_theta),
+        n(iadu.tau_psi),
         dir.display()
     );
     match &run.termination {

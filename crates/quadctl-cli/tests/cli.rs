@@ -190,7 +190,8 @@ fn diverged_runs_exit_1_name_their_reason_and_still_write_their_files() {
     }
 }
 
-/// (file text or None for the built-in circle, --set values, the text the message must hold).
+/// (file text, or None for the built-in circle edited by the assignments; the text the message
+/// must hold).
 fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
     let base = "name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"circle\"\n";
     let file = |extra: &str| Some(format!("{base}{extra}"));
@@ -265,7 +266,6 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
             vec!["disturbance[0].start_s=5.0005"],
             "disturbance[0].start_s",
         ),
-        (None, vec!["disturbance[7].value=1"], "out of range"),
         (
             None,
             vec!["controller.esspc.xy.control_horizon=11"],
@@ -276,7 +276,13 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
             vec!["plant.cross_inertia_kg_m2=[0.01, 0.0, 0.0]"],
             "plant.cross_inertia_kg_m2",
         ),
-        (None, vec!["noequals"], "expected KEY=VALUE"),
+        (None, vec!["plant=[2.0]"], "plant: must be a table, got array"),
+        (None, vec!["timing=[0.002]"], "timing: must be a table"),
+        (None, vec!["controller.kind=3"], "controller.kind: must be one of the words `mpc-hinf` or `backstepping`"),
+        (None, vec!["duration_s=1e308"], "duration_s: 1e308 s is too long"),
+        (None, vec!["path.period_s=1e-300"], "path: the reference (position, velocity, acceleration, yaw) is not finite"),
+        (None, vec!["controller.hinf.wu=1e-200"], "controller.hinf.wu: this tuning overflows"),
+        (Some(String::new()), vec![], "name: is required"),
         // Every rule of interfaces.md's validation list, one bad value each.
         (None, vec!["duration_s=inf"], "duration_s: must be a finite number"),
         (None, vec!["duration_s=0.0"], "duration_s: must be > 0"),
@@ -326,35 +332,160 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
     ]
 }
 
+/// The built-in circle as a TOML document, with `KEY=VALUE` assignments applied (dotted keys,
+/// `[i]` indices; the value parsed as TOML, a bare word as a string) — the test's own editor,
+/// so that every bad value can be written into a bad *file*.
+fn circle_with(assignments: &[&str]) -> String {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/circle.toml"
+    ))
+    .unwrap();
+    let mut doc: toml::Value = toml::Value::Table(text.parse().unwrap());
+    for a in assignments {
+        let (key, raw) = a.split_once('=').unwrap();
+        let value = format!("v = {raw}")
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        let mut here = &mut doc;
+        let parts: Vec<&str> = key.split('.').collect();
+        for (n, part) in parts.iter().enumerate() {
+            let (name, index) = match part.split_once('[') {
+                Some((name, rest)) => (
+                    name,
+                    Some(rest.trim_end_matches(']').parse::<usize>().unwrap()),
+                ),
+                None => (*part, None),
+            };
+            let last = n + 1 == parts.len();
+            let table = here.as_table_mut().unwrap();
+            if last && index.is_none() {
+                table.insert(name.to_string(), value.clone());
+                break;
+            }
+            here = table
+                .entry(name.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if let Some(i) = index {
+                here = &mut here.as_array_mut().unwrap()[i];
+                if last {
+                    *here = value.clone();
+                }
+            }
+        }
+    }
+    toml::to_string(&doc).unwrap()
+}
+
 #[test]
 fn bad_input_exits_2_with_a_message_naming_file_key_and_rule() {
     let dir = temp_dir("bad");
     for (i, (text, sets, want)) in bad_inputs().into_iter().enumerate() {
+        // Every case is a bad file: the text given, or the built-in circle edited.
+        let text = text.unwrap_or_else(|| circle_with(&sets));
         let file = dir.join(format!("bad{i}.toml"));
-        let mut args = vec!["validate".to_string()];
-        match &text {
-            Some(t) => {
-                std::fs::write(&file, t).unwrap();
-                args.push(file.to_str().unwrap().to_string());
-            }
-            None => args.push("circle".into()),
-        }
-        for s in sets {
-            args.push("--set".into());
-            args.push(s.into());
-        }
-        let argv: Vec<&str> = args.iter().map(String::as_str).collect();
-        let o = quadctl(&argv);
+        std::fs::write(&file, &text).unwrap();
+        let o = quadctl(&["validate", file.to_str().unwrap()]);
         let err = stderr(&o);
         assert_eq!(o.status.code(), Some(2), "case {i}: {err}");
         assert!(err.contains(want), "case {i}: want `{want}` in: {err}");
         assert!(!err.contains("panicked"), "case {i}: {err}");
-        if text.is_some() && !want.starts_with("expected") {
+        assert!(
+            err.contains(&format!("bad{i}.toml")),
+            "case {i}: the file is named: {err}"
+        );
+        assert!(
+            err.trim_end().lines().count() <= 6,
+            "case {i}: a few lines, not {err}"
+        );
+    }
+}
+
+#[test]
+fn bad_set_values_name_the_key_and_the_set() {
+    for (sets, want) in [
+        (
+            &["controller.hinf.w9=1"][..],
+            "controller.hinf.w9: unknown field",
+        ),
+        (&["plant.mass_scale=nope"], "plant.mass_scale: invalid type"),
+        (&["plant.mass_scale=-1"], "plant.mass_scale: must be > 0"),
+        (&["disturbance[7].value=1"], "out of range"),
+        (&["disturbance.0.start_s=5.0005"], "disturbance[0].start_s"),
+        (&["noequals"], "expected KEY=VALUE"),
+        (&["a.b.c=1"], "a: unknown field"),
+        (&["plant=[2.0]"], "plant: must be a table"),
+        (
+            &["path.kind=3"],
+            "path.kind: must be one of the words `circle` or `pieces`",
+        ),
+    ] {
+        let mut args = vec!["validate", "circle"];
+        for s in sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = quadctl(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{sets:?}: {err}");
+        assert!(err.contains(want), "{sets:?}: want `{want}` in: {err}");
+        if want != "expected KEY=VALUE" && !want.contains("out of range") {
             assert!(
-                err.contains(&format!("bad{i}.toml")),
-                "case {i}: the file is named: {err}"
+                err.contains("(set by --set"),
+                "{sets:?}: the --set is named: {err}"
             );
         }
+    }
+}
+
+#[test]
+fn paper_refuses_to_override_the_keys_its_grid_varies() {
+    for key in [
+        "controller.kind=backstepping",
+        "plant.mass_scale=2.0",
+        "controller.integral_action=false",
+    ] {
+        let o = quadctl(&[
+            "paper",
+            "--out",
+            temp_dir("paper-refuse").to_str().unwrap(),
+            "--set",
+            key,
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains("is set by the paper grid itself"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn run_plot_draws_the_six_figures_of_a_run() {
+    let out = temp_dir("plot");
+    let o = quadctl(&[
+        "run",
+        "stretches",
+        "--plot",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=2.0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in [
+        "path",
+        "position",
+        "position-error",
+        "orientation",
+        "orientation-error",
+        "inputs",
+    ] {
+        assert_png(&out.join(format!("{name}.png")));
+        assert_svg(&out.join(format!("{name}.svg")));
     }
 }
 
@@ -535,7 +666,8 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "Table 2: IADU",
         "The paper's claims",
         "figures/fig10-position-error.png",
-        "18.29",
+        "18.2883",
+        "30.05 %",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
     }

@@ -1,9 +1,11 @@
 //! Benchmarks of the hot paths (issue: hardening and speed). Run with
 //! `cargo bench -p quadctl --bench hot_paths`; divan prints median and mean per iteration.
 //!
-//! - one E-SSPC height update and one x–y update (the whole position controller minus the
-//!   height part is measured as `esspc_position_update` − `esspc_height_update`, and the x–y
-//!   solve alone as `esspc_xy_solve`);
+//! - `esspc_height_update`: the height move (S17, N2 = Nu = 3) for given β and state;
+//! - `esspc_xy_update`: the x–y moves of both axes (S17, N2 = Nu = 10, one shared
+//!   factorisation) for given β and states;
+//! - `esspc_position_update`: a whole E-SSPC update (reference inputs, height, x–y, tilt
+//!   limit, inversion, integrals);
 //! - one nonlinear H∞ update;
 //! - one plant RK4 step;
 //! - one whole `circle` run (40 s, 40 000 plant steps) without file output.

@@ -10,6 +10,17 @@
 
 use thiserror::Error;
 
+/// A number as a message shows it: plain in a readable range, scientific otherwise (never a
+/// 300-digit expansion of 1e300), and always enough digits to tell the value apart.
+pub fn show(value: &f64) -> String {
+    let a = value.abs();
+    if *value == 0.0 || !value.is_finite() || (1e-4..1e12).contains(&a) {
+        format!("{value}")
+    } else {
+        format!("{value:e}")
+    }
+}
+
 /// A configuration value that breaks a rule. `key` is the full dotted path of the value in the
 /// scenario file (interfaces.md), e.g. `path.piece[2].duration_s`.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -35,23 +46,31 @@ impl ConfigError {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum Rule {
     /// NaN or ±∞ where a finite number is needed.
-    #[error("must be a finite number, got {value}")]
+    #[error("must be a finite number, got {}", show(.value))]
     NotFinite { value: f64 },
     /// Must be > 0.
-    #[error("must be > 0, got {value}")]
+    #[error("must be > 0, got {}", show(.value))]
     NotPositive { value: f64 },
     /// Must be ≥ 0.
-    #[error("must be >= 0, got {value}")]
+    #[error("must be >= 0, got {}", show(.value))]
     Negative { value: f64 },
     /// Outside an interval; `range` says which, e.g. `(0, pi/2)`.
-    #[error("must be in {range}, got {value}")]
+    #[error("must be in {range}, got {}", show(.value))]
     OutOfRange { value: f64, range: String },
     /// A time or step that is not an integer multiple of the grid it must sit on.
-    #[error("{value} s is not an integer multiple of {step_name} = {step} s")]
+    #[error("{} s is not an integer multiple of {step_name} = {} s", show(.value), show(.step))]
     NotOnGrid {
         value: f64,
         step: f64,
         step_name: String,
+    },
+    /// A time so long that its count of steps leaves the integer range of the simulator.
+    #[error("{} s is too long: more than {} steps of {step_name} = {} s", show(.value), show(.max_steps), show(.step))]
+    TooManySteps {
+        value: f64,
+        step: f64,
+        step_name: String,
+        max_steps: f64,
     },
     /// An integer that must be ≥ `min`.
     #[error("must be >= {min}, got {value}")]

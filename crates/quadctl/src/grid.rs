@@ -13,13 +13,27 @@ use crate::error::{check, ConfigError, Rule};
 /// Relative tolerance of the grid test (simulation.md).
 pub const GRID_TOLERANCE: f64 = 1e-9;
 
+/// Largest step count of any time (beyond it t/h is no longer decided to 1e-9 anyway).
+pub const MAX_GRID_STEPS: f64 = 1e15;
+
 /// The number of steps of length `step` [s] in `t` [s], or an error naming `key` if `t` is not
 /// finite, negative, or not an integer multiple of `step` (called `step_name` in the message).
 pub fn steps(key: &str, t: f64, step: f64, step_name: &str) -> Result<u64, ConfigError> {
     check::non_negative(key, t)?;
     let ratio = t / step;
     let n = ratio.round();
-    if (ratio - n).abs() <= GRID_TOLERANCE * ratio.max(1.0) && n < 1e15 {
+    if ratio >= MAX_GRID_STEPS {
+        return Err(ConfigError::new(
+            key,
+            Rule::TooManySteps {
+                value: t,
+                step,
+                step_name: step_name.to_string(),
+                max_steps: MAX_GRID_STEPS,
+            },
+        ));
+    }
+    if (ratio - n).abs() <= GRID_TOLERANCE * ratio.max(1.0) {
         Ok(n as u64)
     } else {
         Err(ConfigError::new(
@@ -60,6 +74,7 @@ mod tests {
             .contains("not an integer multiple of timing.plant_step_s"));
         assert!(steps("t", -1.0, 0.001, "h").is_err());
         assert!(steps("t", f64::NAN, 0.001, "h").is_err());
-        assert!(steps("t", 1e300, 0.001, "h").is_err());
+        let e = steps("t", 1e300, 0.001, "h").unwrap_err();
+        assert!(e.to_string().contains("1e300 s is too long"), "{e}");
     }
 }

@@ -9,7 +9,7 @@ use quadctl::control::backstepping::{
 };
 use quadctl::control::{
     AttitudeController, AttitudeInput, AttitudeReference, CommandLimits, Esspc, EsspcTuning,
-    HinfGains, HinfTuning, PositionController,
+    HinfAttitude, HinfGains, HinfTuning, PositionController,
 };
 use quadctl::model::{EulerTrig, Measurement, VehicleParams};
 use quadctl::path::PathSample;
@@ -111,66 +111,118 @@ fn gain_matching_reproduces_the_tabled_defaults() {
     }
 }
 
+/// Relative agreement the tabled (4-decimal) gains allow.
+const MATCH_TOL: f64 = 2e-3;
+
+fn close(a: f64, b: f64) -> bool {
+    (a - b).abs() <= MATCH_TOL * b.abs().max(1e-12)
+}
+
 #[test]
-fn backstepping_hover_feedback_equals_the_cascade() {
+fn backstepping_position_feedback_equals_the_e_sspc_at_hover_term_by_term() {
     let v = VehicleParams::paper();
     let limits = CommandLimits::default();
-    let mut bs = BacksteppingPosition::new(
-        &v,
-        &BacksteppingGains::default(),
-        &limits,
-        0.05,
-        true,
-        false,
-    )
-    .unwrap();
-    let mut mpc = Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
     let hover = PathSample {
         position: Vector3::new(0.0, 0.0, 1.0),
         velocity: Vector3::zeros(),
         acceleration: Vector3::zeros(),
         yaw: 0.0,
     };
-    // Small errors, so that the linear feedback dominates.
-    let m = Measurement {
-        position: Vector3::new(1e-4, -2e-4, 1.0 + 1.5e-4),
-        velocity: Vector3::new(-1e-4, 3e-4, 2e-4),
+    let level = Measurement {
+        position: hover.position,
+        velocity: Vector3::zeros(),
         eta: Vector3::zeros(),
         eta_dot: Vector3::zeros(),
     };
-    let a = bs.update(&m, &hover).unwrap();
-    let b = mpc.update(&m, &hover).unwrap();
-    let du_bs = a.thrust - v.hover_thrust();
-    let du_mpc = b.thrust - v.hover_thrust();
-    assert!(
-        (du_bs - du_mpc).abs() < 1e-3 * du_mpc.abs(),
-        "{du_bs} vs {du_mpc}"
-    );
-    for i in 0..2 {
-        let (x, y) = (a.attitude[i], b.attitude[i]);
-        assert!((x - y).abs() < 2e-3 * y.abs(), "angle {i}: {x} vs {y}");
+    let d = 1e-4;
+    // Each term of the feedback alone: a position error, a velocity error, an integral, on each
+    // axis. E-SSPC errors are actual − reference, σ = ∫(actual − reference); backstepping's
+    // e1 = reference − actual, χ = ∫e1 = −σ.
+    for axis in 0..3 {
+        for term in 0..3 {
+            let mut bs = BacksteppingPosition::new(
+                &v,
+                &BacksteppingGains::default(),
+                &limits,
+                0.05,
+                true,
+                false,
+            )
+            .unwrap();
+            let mut mpc =
+                Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
+            let mut m = level;
+            let mut sigma = Vector3::zeros();
+            match term {
+                0 => m.position[axis] += d,
+                1 => m.velocity[axis] = d,
+                _ => sigma[axis] = d,
+            }
+            mpc.set_integral(sigma);
+            bs.set_integral(-sigma);
+            let (a, b) = (
+                bs.update(&m, &hover).unwrap(),
+                mpc.update(&m, &hover).unwrap(),
+            );
+            if axis == 2 {
+                let (ua, ub) = (a.thrust - v.hover_thrust(), b.thrust - v.hover_thrust());
+                assert!(close(ua, ub), "z term {term}: ΔU1 {ua} vs {ub}");
+            } else {
+                // x moves pitch (θc ≈ ūx), y moves roll (φc ≈ −ūy).
+                let i = if axis == 0 { 1 } else { 0 };
+                assert!(
+                    close(a.attitude[i], b.attitude[i]),
+                    "axis {axis} term {term}: {} vs {}",
+                    a.attitude[i],
+                    b.attitude[i]
+                );
+                assert!(
+                    b.attitude[i].abs() > 1e-7,
+                    "the perturbation moves the command"
+                );
+            }
+        }
     }
+}
 
-    // Attitude: at hover the law is τ = I (K_P e + K_D ė) for e = ηd − η.
-    let mut att =
-        BacksteppingAttitude::new(&v, &BacksteppingGains::default(), 0.001, true, false).unwrap();
-    let e = Vector3::new(1e-3, -2e-3, 1.5e-3);
-    let tau = att
-        .update(&AttitudeInput {
-            eta: -e,
-            eta_dot: Vector3::zeros(),
-            reference: AttitudeReference::constant(Vector3::zeros()),
-            torque_saturated: [false; 3],
-        })
-        .unwrap();
-    let fb = cascade_feedback();
-    for i in 0..3 {
-        let want = v.inertia[i] * fb[3 + i][0] * e[i];
-        assert!(
-            (tau[i] - want).abs() < 2e-3 * want.abs(),
-            "τ{i}: {} vs {want}",
-            tau[i]
-        );
+#[test]
+fn backstepping_attitude_feedback_equals_the_hinf_law_at_hover_term_by_term() {
+    let v = VehicleParams::paper();
+    let d = 1e-3;
+    for axis in 0..3 {
+        for term in 0..3 {
+            let mut bs =
+                BacksteppingAttitude::new(&v, &BacksteppingGains::default(), 0.001, true, false)
+                    .unwrap();
+            let mut hinf =
+                HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, false).unwrap();
+            // η̇ = 0 (no Coriolis or coupling terms): the rate error comes from the reference.
+            let mut reference = AttitudeReference::constant(Vector3::zeros());
+            let mut chi = Vector3::zeros();
+            match term {
+                0 => reference.eta[axis] = d,
+                1 => reference.eta_dot[axis] = d,
+                _ => chi[axis] = d,
+            }
+            bs.set_integral(chi);
+            hinf.set_integral(-chi);
+            let input = AttitudeInput {
+                eta: Vector3::zeros(),
+                eta_dot: Vector3::zeros(),
+                reference,
+                torque_saturated: [false; 3],
+            };
+            let (a, b) = (bs.update(&input).unwrap(), hinf.update(&input).unwrap());
+            assert!(
+                close(a[axis], b[axis]),
+                "axis {axis} term {term}: τ {} vs {}",
+                a[axis],
+                b[axis]
+            );
+            for other in (0..3).filter(|&o| o != axis) {
+                assert!(a[other].abs() < 1e-15 && b[other].abs() < 1e-15);
+            }
+        }
     }
 }
 

@@ -35,6 +35,16 @@ fn steady_errors(out: &RunOutput) -> (f64, f64) {
         })
 }
 
+/// Smallest distance to the path over t ∈ [36, 40] s.
+fn smallest_distance(out: &RunOutput) -> f64 {
+    out.trace
+        .rows
+        .iter()
+        .filter(|r| r.t >= 36.0)
+        .map(|r| r.position_error().norm())
+        .fold(f64::INFINITY, f64::min)
+}
+
 #[test]
 fn circle_with_integral_action_has_null_steady_error_for_every_parameter_set() {
     for scale in [0.7, 1.0, 1.3] {
@@ -49,10 +59,21 @@ fn circle_with_integral_action_has_null_steady_error_for_every_parameter_set() {
 
 #[test]
 fn circle_without_integral_action_never_returns_to_the_path() {
-    let (p, _) = steady_errors(&circle(1.0, false, ControllerKind::MpcHinf));
+    let out = circle(1.0, false, ControllerKind::MpcHinf);
+    // On the path before the first gust (5 s) …
+    let before = out
+        .trace
+        .rows
+        .iter()
+        .filter(|r| r.t >= 4.0 && r.t < 5.0)
+        .map(|r| r.position_error().norm())
+        .fold(0.0, f64::max);
+    assert!(before < 0.05, "distance {before} m before the first gust");
+    // … and it stays off it through the end of the run.
+    let d = smallest_distance(&out);
     assert!(
-        p > 0.05,
-        "position error {p} m: the vehicle should stay off the path"
+        d > 0.05,
+        "smallest distance {d} m: the vehicle should stay off the path"
     );
 }
 
@@ -87,6 +108,40 @@ fn hover_holds_with_both_controllers() {
             );
             assert!(r.eta.amax() < 1e-12);
         }
+    }
+}
+
+#[test]
+fn hover_holds_under_the_papers_gusts_with_uncertain_mass_and_cross_inertia() {
+    for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
+        let mut s = common::builtin("circle");
+        s.path.radius_m = Some(0.0);
+        s.path.z_amplitude_m = Some(0.0);
+        s.path.z_mean_m = Some(1.0);
+        s.initial.position_m = [0.0, 0.0, 1.0];
+        s.initial.euler_rad = [0.0, 0.0, 0.0];
+        s.plant.mass_scale = 1.3;
+        s.plant.inertia_scale = 0.7;
+        s.controller.kind = kind;
+        let out = s.build().unwrap().run();
+        assert!(out.termination.is_completed());
+        // The gusts push it off (1 N is 14 % of its weight) …
+        let worst = out
+            .trace
+            .rows
+            .iter()
+            .map(|r| r.position_error().amax())
+            .fold(0.0, f64::max);
+        assert!(
+            worst > 0.01,
+            "{kind:?}: the gusts should move it ({worst} m)"
+        );
+        // … and the integral action brings it back to the hover point.
+        let (p, a) = steady_errors(&out);
+        assert!(
+            p < POSITION_TOL_M && a < ATTITUDE_TOL_RAD,
+            "{kind:?}: {p} m, {a} rad"
+        );
     }
 }
 

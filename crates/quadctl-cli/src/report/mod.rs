@@ -13,22 +13,23 @@ use quadctl::sim::TraceRow;
 use serde::Serialize;
 use std::path::Path;
 
-/// Paper Table 1 (ISE), x, y, z, φ, θ, ψ: (MPC + NL H∞, backstepping).
-pub const PAPER_ISE: [(f64, f64); 6] = [
-    (18.2883, 26.1467),
-    (16.4420, 22.0603),
-    (11.2947, 19.0209),
-    (4.6388, 19.4346),
-    (4.7846, 8.0633),
-    (4.6225, 5.2219),
+/// Paper Table 1 (ISE), x, y, z, φ, θ, ψ: (MPC + NL H∞, backstepping, reduction [%]) as the
+/// paper prints them (scenarios.md).
+pub const PAPER_ISE: [(f64, f64, f64); 6] = [
+    (18.2883, 26.1467, 30.05),
+    (16.4420, 22.0603, 25.47),
+    (11.2947, 19.0209, 40.62),
+    (4.6388, 19.4346, 76.13),
+    (4.7846, 8.0633, 40.66),
+    (4.6225, 5.2219, 11.48),
 ];
 
-/// Paper Table 2 (IADU), U1, τφ, τθ, τψ: (MPC + NL H∞, backstepping).
-pub const PAPER_IADU: [(f64, f64); 4] = [
-    (17.6692, 20.8502),
-    (63.9550, 199.9717),
-    (65.4172, 220.3820),
-    (18.7141, 43.1515),
+/// Paper Table 2 (IADU), U1, τφ, τθ, τψ: (MPC + NL H∞, backstepping, reduction [%]) as printed.
+pub const PAPER_IADU: [(f64, f64, f64); 4] = [
+    (17.6692, 20.8502, 15.26),
+    (63.9550, 199.9717, 68.02),
+    (65.4172, 220.3820, 70.32),
+    (18.7141, 43.1515, 56.63),
 ];
 
 /// Steady-state tolerances of the circle claims: 5 mm and 2 mrad (the paper says "null").
@@ -259,26 +260,41 @@ impl Results<'_> {
             .filter(|f| f.run.group == Group::Circle && !f.scenario.controller.integral_action)
             .collect();
         if !without.is_empty() {
-            let ok = without.iter().all(|f| steady(f).0 > LOST_POSITION_M);
-            let evidence = without
+            // The paper shows the nominal vehicle: on the path until the first gust, off it
+            // after, for good. The ±30 % vehicles are reported beside it (without integral
+            // action their height is off before any gust: the model mismatch alone does it).
+            let lines: Vec<(bool, bool, String)> = without
                 .iter()
                 .map(|f| {
-                    format!(
-                        "{}: max |position error| {} m over {}",
-                        f.run.label,
-                        num(steady(f).0),
-                        window(f)
-                    )
+                    let rows = &f.output.trace.rows;
+                    let t_end = f.metrics.duration_s;
+                    let gust = crate::run::gust_onsets(&f.scenario).first().copied();
+                    let (_, end_min) = distance(rows, t_end - quadctl::metrics::FINAL_WINDOW_S, t_end);
+                    let before = gust.map(|g| distance(rows, g - 1.0, g - 1e-9).0);
+                    let on_path_before = before.is_some_and(|d| d < LOST_POSITION_M);
+                    let never_returns = end_min > LOST_POSITION_M;
+                    let text = match (gust, before) {
+                        (Some(g), Some(d)) => format!(
+                            "{}: largest distance to the path in the second before the first gust ({} s) {} m; smallest over {} {} m",
+                            f.run.label, num(g), num(d), window(f), num(end_min)
+                        ),
+                        _ => format!(
+                            "{}: no gust in the run; smallest distance to the path over {} {} m",
+                            f.run.label, window(f), num(end_min)
+                        ),
+                    };
+                    (f.run.scale == 1.0 && on_path_before && never_returns, never_returns, text)
                 })
-                .collect::<Vec<_>>()
-                .join("; ");
+                .collect();
+            let nominal_ok = lines.iter().any(|l| l.0);
             out.push(Claim {
                 claim: format!(
-                    "Without integral action the vehicle leaves the path at the first gust and never returns (circle; we require > {} cm at the end)",
+                    "Without integral action the vehicle leaves the path at the first gust and never returns (circle, nominal vehicle as in the paper: within {} cm before the first gust, more than {} cm away all through the end of the run)",
+                    num(LOST_POSITION_M * 1e2),
                     num(LOST_POSITION_M * 1e2)
                 ),
-                verdict: verdict(ok),
-                evidence,
+                verdict: verdict(nominal_ok),
+                evidence: lines.iter().map(|l| l.2.clone()).collect::<Vec<_>>().join("; "),
             });
         }
         if let Some((m, b)) = self.stretches() {
@@ -298,10 +314,16 @@ impl Results<'_> {
                 .filter(|f| f.run.group == Group::Stretches)
                 .flat_map(|f| crate::run::gust_onsets(&f.scenario))
                 .fold(f64::INFINITY, f64::min);
-            let until = if first_gust.is_finite() {
-                first_gust
+            let (until, window_text) = if first_gust.is_finite() {
+                (
+                    first_gust,
+                    format!("before the first gust at {} s", num(first_gust)),
+                )
             } else {
-                m.metrics.duration_s
+                (
+                    m.metrics.duration_s + 1.0,
+                    "over the whole run (no gust in it)".to_string(),
+                )
             };
             let (om, ob) = (
                 overshoot(&m.output.trace.rows, until),
@@ -309,8 +331,7 @@ impl Results<'_> {
             );
             out.push(Claim {
                 claim: format!(
-                    "Higher initial x, y overshoot than backstepping (stretches, before the first gust at {} s; overshoot = how far the error crosses zero against its initial sign)",
-                    num(until)
+                    "Higher initial x, y overshoot than backstepping (stretches, {window_text}; overshoot = how far the error crosses zero against its initial sign)"
                 ),
                 verdict: verdict(om[0] > ob[0] && om[1] > ob[1]),
                 evidence: format!(
@@ -603,14 +624,14 @@ fn lower_everywhere(claim: &str, table: &[(&'static str, TableRow)], names: &[&s
     }
 }
 
-fn row(proposed: f64, baseline: f64, paper: (f64, f64)) -> TableRow {
+fn row(proposed: f64, baseline: f64, paper: (f64, f64, f64)) -> TableRow {
     TableRow {
         mpc_hinf: proposed,
         backstepping: baseline,
         reduction_pct: reduction(proposed, baseline),
         paper_mpc_hinf: paper.0,
         paper_backstepping: paper.1,
-        paper_reduction_pct: reduction(paper.0, paper.1),
+        paper_reduction_pct: paper.2,
     }
 }
 
@@ -636,13 +657,22 @@ fn comparison_table(what: &str, names: &[&str], rows: &[(&'static str, TableRow)
                     num(r.mpc_hinf),
                     num(r.backstepping),
                     pct(r.reduction_pct),
-                    num(r.paper_mpc_hinf),
-                    num(r.paper_backstepping),
+                    // The paper's values as it prints them (4 decimals).
+                    format!("{:.4}", r.paper_mpc_hinf),
+                    format!("{:.4}", r.paper_backstepping),
                     pct(r.paper_reduction_pct),
                 ]
             })
             .collect(),
     }
+}
+
+/// (max, min) of the distance ‖p − p_ref‖ [m] over the rows with t ∈ [from, to].
+pub fn distance(rows: &[TraceRow], from: f64, to: f64) -> (f64, f64) {
+    rows.iter()
+        .filter(|r| r.t >= from && r.t <= to)
+        .map(|r| r.position_error().norm())
+        .fold((0.0, f64::INFINITY), |(hi, lo), d| (hi.max(d), lo.min(d)))
 }
 
 /// Overshoot of x and y before `until` [s]: max over the rows of (−sign(e(0)) · e(t)), ≥ 0.
@@ -694,8 +724,12 @@ mod tests {
 
     #[test]
     fn reduction_matches_the_papers_percentages() {
-        // Paper Table 1, x: 30.05 %; Table 2, τφ: 68.02 %.
-        assert!((reduction(18.2883, 26.1467) - 30.05).abs() < 0.01);
-        assert!((reduction(63.9550, 199.9717) - 68.02).abs() < 0.01);
+        // Our formula on the paper's values gives its printed reductions (to its rounding).
+        for (p, b, printed) in PAPER_ISE.iter().chain(PAPER_IADU.iter()) {
+            assert!(
+                (reduction(*p, *b) - printed).abs() < 0.006,
+                "{p} {b} {printed}"
+            );
+        }
     }
 }

@@ -204,6 +204,11 @@ impl BacksteppingPosition {
     pub fn integral(&self) -> &Vector3<f64> {
         self.chi.value()
     }
+
+    /// Sets χ [m·s] (for tests and warm starts).
+    pub fn set_integral(&mut self, chi: Vector3<f64>) {
+        self.chi.set(chi);
+    }
 }
 
 impl PositionController for BacksteppingPosition {

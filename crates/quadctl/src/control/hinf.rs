@@ -83,11 +83,28 @@ impl HinfGains {
         let w3 = check::non_negative("controller.hinf.w3", tuning.w3)?;
         let wu = check::positive("controller.hinf.wu", tuning.wu)?;
         let w3 = if integral_action { w3 } else { 0.0 };
-        Ok(Self {
+        let gains = Self {
             a: (w2 * w2 + 2.0 * w1 * w3).sqrt() / w1,
             b: w3 / w1,
             wu_inv2: 1.0 / (wu * wu),
-        })
+        };
+        // Extreme tunings (ω1 = 1e-300, ωu = 1e-200) overflow the gains: refuse them here
+        // rather than fly a NaN.
+        for (key, v) in [
+            ("controller.hinf.w1", gains.a),
+            ("controller.hinf.w1", gains.b),
+            ("controller.hinf.wu", gains.wu_inv2),
+        ] {
+            if !v.is_finite() {
+                return Err(ConfigError::new(
+                    key,
+                    crate::error::Rule::Other(
+                        "this tuning overflows the gains a, b or 1/wu^2 of (S21)".into(),
+                    ),
+                ));
+            }
+        }
+        Ok(gains)
     }
 
     /// The K-form gains (S22) for these M and C; `None` if M is singular.

@@ -104,6 +104,25 @@ impl Scenario {
         let actuator = self.plant.actuator()?;
         let initial = self.initial.state()?;
         let path = self.path.build(h)?;
+        // Extreme path parameters (a period of 1e-300 s) can overflow its derivatives: refuse a
+        // path that is not finite at the start or the end rather than fly a NaN.
+        for t in [0.0, timing.duration()] {
+            let p = path.sample(t);
+            let finite = |v: &nalgebra::Vector3<f64>| v.iter().all(|x| x.is_finite());
+            if !(finite(&p.position)
+                && finite(&p.velocity)
+                && finite(&p.acceleration)
+                && p.yaw.is_finite())
+            {
+                return Err(ConfigError::new(
+                    "path",
+                    Rule::Other(format!(
+                        "the reference (position, velocity, acceleration, yaw) is not finite at \
+                         t = {t} s"
+                    )),
+                ));
+            }
+        }
         let disturbances = Disturbances::new(
             self.disturbance
                 .iter()

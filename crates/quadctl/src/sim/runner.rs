@@ -256,12 +256,20 @@ impl Simulation {
                 ));
             }
         }
-        let error = (state.position - sample.position).norm();
+        // ‖d‖ scaled by its largest entry, so that a 1e200 m error does not overflow to ∞.
+        let d = state.position - sample.position;
+        let scale = d.amax();
+        let error = if scale > 0.0 && scale.is_finite() {
+            scale * (d / scale).norm()
+        } else {
+            scale
+        };
         if error > self.limits.max_position_error {
             return Some((
                 DivergenceReason::Position,
                 format!(
-                    "position error {error:.3} m exceeds termination.max_position_error_m = {} m",
+                    "position error {} m exceeds termination.max_position_error_m = {} m",
+                    crate::error::show(&((error * 1e3).round() / 1e3)),
                     self.limits.max_position_error
                 ),
             ));

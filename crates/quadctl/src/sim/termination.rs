@@ -52,6 +52,8 @@ impl fmt::Display for Termination {
         match self {
             Termination::Completed => write!(f, "completed"),
             Termination::Diverged { reason, t, detail } => {
+                // t = k h carries float noise (0.23900000000000002): shown to the nanosecond.
+                let t = (t * 1e9).round() / 1e9;
                 write!(f, "diverged ({}) at t = {t} s: {detail}", reason.name())
             }
         }

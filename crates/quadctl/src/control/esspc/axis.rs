@@ -124,10 +124,13 @@ impl AxisMpc {
                     ConfigError::new(
                         "controller.esspc.terminal",
                         Rule::Other(format!(
-                            "the DARE of {} {why} for q = {:?}, r = {r}; use positive weights \
-                             on position and velocity or terminal = \"none\"",
+                            "the DARE of {} {why} for q = {:?}, r = {r} and the model's \
+                             B = {} (from the vehicle and timing.position_step_s); check the \
+                             weights (position and velocity > 0) and the vehicle's parameters, \
+                             or use terminal = \"none\"",
                             d.key,
-                            &d.q[..n]
+                            &d.q[..n],
+                            crate::error::show(&d.b_hover)
                         )),
                     )
                 })?

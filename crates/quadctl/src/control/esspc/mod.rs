@@ -197,6 +197,11 @@ impl Esspc {
         self.sigma.value()
     }
 
+    /// Sets [σx, σy, σz] [m·s] (for tests and warm starts).
+    pub fn set_integral(&mut self, sigma: Vector3<f64>) {
+        self.sigma.set(sigma);
+    }
+
     /// The x–y moves for scale β and the two axis states.
     fn xy_moves(&mut self, beta: f64, sx: &[f64], sy: &[f64]) -> Result<[f64; 2], ControlError> {
         match &mut self.y_axis {

@@ -396,3 +396,35 @@ proptest! {
         prop_assert_eq!(t.limited, Vector2::new(ux, uy).norm() > tilt_max.sin());
     }
 }
+
+#[test]
+fn error_model_matrices_are_those_of_s14() {
+    // (S14): A1 = [[1, Δt, 0], [0, 1, 0], [Δt, 0, 1]]; B at hover: Δt/m (height), Δt g (x–y) on
+    // row 2; without integral action A1 = [[1, Δt], [0, 1]].
+    let c = esspc(Terminal::Dare, true);
+    let a = DMatrix::from_row_slice(3, 3, &[1.0, DT, 0.0, 0.0, 1.0, 0.0, DT, 0.0, 1.0]);
+    assert_eq!(c.height().a(), &a);
+    assert_eq!(c.x_axis().a(), &a);
+    assert_eq!(
+        c.height().b(),
+        &DMatrix::from_column_slice(3, 1, &[0.0, DT / 0.74, 0.0])
+    );
+    assert_eq!(
+        c.x_axis().b(),
+        &DMatrix::from_column_slice(3, 1, &[0.0, DT * 9.81, 0.0])
+    );
+    assert_eq!(
+        c.x_axis().q(),
+        &DMatrix::from_diagonal(&DVector::from_column_slice(&[26.0, 35.0, 20.0]))
+    );
+    let no_int = esspc(Terminal::Dare, false);
+    assert_eq!(
+        no_int.height().a(),
+        &DMatrix::from_row_slice(2, 2, &[1.0, DT, 0.0, 1.0])
+    );
+    assert_eq!(
+        no_int.x_axis().q(),
+        &DMatrix::from_diagonal(&DVector::from_column_slice(&[26.0, 35.0]))
+    );
+    assert_eq!(no_int.height().states(), 2);
+}

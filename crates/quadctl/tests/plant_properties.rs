@@ -2,7 +2,7 @@
 
 use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
 use quadctl::integrate::rk4_step;
-use quadctl::model::design::body_from_generalized_torque;
+use quadctl::model::design::{body_from_generalized_torque, translational_acceleration};
 use quadctl::model::{
     AppliedInput, EulerTrig, Plant, PlantParams, PlantState, RotationalModel, Saturation,
     VehicleParams, Wrench,
@@ -164,4 +164,62 @@ fn plant_rejects_an_inertia_that_is_not_positive_definite() {
     assert_eq!(err.key, "plant.cross_inertia_kg_m2");
     let err = PlantParams::new(&VehicleParams::paper(), -1.0, 1.0, [0.0; 3]).unwrap_err();
     assert_eq!(err.key, "plant.mass_scale");
+}
+
+#[test]
+fn design_translational_dynamics_equal_the_plants_acceleration() {
+    // (S3) against the quaternion plant (S7): one very short step from rest gives v̇.
+    let vehicle = VehicleParams::paper();
+    let plant = Plant::new(PlantParams::nominal(&vehicle).unwrap());
+    for eta in [
+        Vector3::new(0.3, -0.2, 1.0),
+        Vector3::new(-0.5, 0.4, -2.5),
+        Vector3::zeros(),
+    ] {
+        let force = Vector3::new(0.7, -1.1, 0.4);
+        let thrust = 8.5;
+        let s = PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), eta, Vector3::zeros());
+        let input = AppliedInput {
+            thrust,
+            torque_body: Vector3::zeros(),
+            saturation: Saturation::default(),
+        };
+        let wrench = Wrench {
+            force_w: force,
+            torque_b: Vector3::zeros(),
+        };
+        let h = 1e-6;
+        let plant_acc = plant.step(&s, &input, &wrench, h).velocity / h;
+        let design_acc = translational_acceleration(
+            &EulerTrig::new(&eta),
+            thrust,
+            vehicle.mass,
+            vehicle.gravity,
+            &force,
+        );
+        assert!(
+            (plant_acc - design_acc).amax() < 1e-8,
+            "{plant_acc} vs {design_acc}"
+        );
+    }
+}
+
+#[test]
+fn plant_inertia_is_scaled_diagonal_plus_cross_terms() {
+    // (S8): J_p = (1 + δJ) J_diag + J_cross, with J_cross = −[[0, Ixy, Ixz], [Ixy, 0, Iyz], [Ixz, Iyz, 0]].
+    let p = PlantParams::new(&VehicleParams::paper(), 1.3, 0.7, [2e-4, 4e-4, 3e-4]).unwrap();
+    let want = Matrix3::new(
+        0.7 * 0.004,
+        -2e-4,
+        -4e-4,
+        -2e-4,
+        0.7 * 0.004,
+        -3e-4,
+        -4e-4,
+        -3e-4,
+        0.7 * 0.0084,
+    );
+    assert!((p.inertia - want).amax() < 1e-18);
+    assert!((p.mass - 1.3 * 0.74).abs() < 1e-15);
+    assert!((p.inertia * p.inertia_inverse - Matrix3::identity()).amax() < 1e-12);
 }

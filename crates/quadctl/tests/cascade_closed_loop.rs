@@ -84,16 +84,23 @@ fn backstepping_tracks_the_circle_with_null_steady_error() {
     assert!(a < ATTITUDE_TOL_RAD, "attitude error {a:e} rad");
 }
 
+/// The built-in circle turned into a hover at (0, 0, 1) m, started there, level: a circle of
+/// radius 0 with no height change is a hover reference.
+fn hover(kind: ControllerKind) -> quadctl::scenario::Scenario {
+    let mut s = common::builtin("circle");
+    s.path.radius_m = Some(0.0);
+    s.path.z_amplitude_m = Some(0.0);
+    s.path.z_mean_m = Some(1.0);
+    s.initial.position_m = [0.0, 0.0, 1.0];
+    s.initial.euler_rad = [0.0, 0.0, 0.0];
+    s.controller.kind = kind;
+    s
+}
+
 #[test]
 fn hover_holds_with_both_controllers() {
     for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
-        let mut s = common::builtin("circle");
-        // A circle of radius 0 and no height change is a hover reference.
-        s.path.radius_m = Some(0.0);
-        s.path.z_amplitude_m = Some(0.0);
-        s.path.z_mean_m = Some(1.0);
-        s.initial.position_m = [0.0, 0.0, 1.0];
-        s.initial.euler_rad = [0.0, 0.0, 0.0];
+        let mut s = hover(kind);
         s.plant.cross_inertia_kg_m2 = [0.0; 3];
         s.disturbance.clear();
         s.duration_s = 5.0;
@@ -114,15 +121,9 @@ fn hover_holds_with_both_controllers() {
 #[test]
 fn hover_holds_under_the_papers_gusts_with_uncertain_mass_and_cross_inertia() {
     for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
-        let mut s = common::builtin("circle");
-        s.path.radius_m = Some(0.0);
-        s.path.z_amplitude_m = Some(0.0);
-        s.path.z_mean_m = Some(1.0);
-        s.initial.position_m = [0.0, 0.0, 1.0];
-        s.initial.euler_rad = [0.0, 0.0, 0.0];
+        let mut s = hover(kind);
         s.plant.mass_scale = 1.3;
         s.plant.inertia_scale = 0.7;
-        s.controller.kind = kind;
         let out = s.build().unwrap().run();
         assert!(out.termination.is_completed());
         // The gusts push it off (1 N is 14 % of its weight) …

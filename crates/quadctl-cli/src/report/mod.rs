@@ -170,23 +170,27 @@ impl Results<'_> {
 
     /// Table 1: ISE per coordinate.
     pub fn table_ise(&self) -> Vec<(&'static str, TableRow)> {
-        let Some((m, b)) = self.stretches() else {
-            return Vec::new();
-        };
-        let (mi, bi) = (m.metrics.ise.to_array(), b.metrics.ise.to_array());
-        (0..6)
-            .map(|i| (COORDINATES[i], row(mi[i], bi[i], PAPER_ISE[i])))
-            .collect()
+        self.comparison(|m| m.ise.to_array(), &COORDINATES, &PAPER_ISE)
     }
 
     /// Table 2: IADU per input.
     pub fn table_iadu(&self) -> Vec<(&'static str, TableRow)> {
+        self.comparison(|m| m.iadu.to_array(), &INPUTS, &PAPER_IADU)
+    }
+
+    /// One row per index of the stretches runs: ours beside the paper's (empty if not run).
+    fn comparison<const N: usize>(
+        &self,
+        index: impl Fn(&Metrics) -> [f64; N],
+        names: &[&'static str; N],
+        paper: &[(f64, f64, f64); N],
+    ) -> Vec<(&'static str, TableRow)> {
         let Some((m, b)) = self.stretches() else {
             return Vec::new();
         };
-        let (mi, bi) = (m.metrics.iadu.to_array(), b.metrics.iadu.to_array());
-        (0..4)
-            .map(|i| (INPUTS[i], row(mi[i], bi[i], PAPER_IADU[i])))
+        let (mi, bi) = (index(&m.metrics), index(&b.metrics));
+        (0..N)
+            .map(|i| (names[i], row(mi[i], bi[i], paper[i])))
             .collect()
     }
 

@@ -103,11 +103,6 @@ impl AttitudeFilter {
         (phi, gamma)
     }
 
-    /// The kind of filter.
-    pub fn kind(&self) -> FilterKind {
-        self.kind
-    }
-
     /// Φ of one axis.
     pub fn transition(&self) -> &Matrix3<f64> {
         &self.transition

@@ -25,30 +25,6 @@ pub enum Channel {
     TorqueZ,
 }
 
-impl Channel {
-    /// All channels, in file order.
-    pub const ALL: [Channel; 6] = [
-        Channel::ForceX,
-        Channel::ForceY,
-        Channel::ForceZ,
-        Channel::TorqueX,
-        Channel::TorqueY,
-        Channel::TorqueZ,
-    ];
-
-    /// The name used in scenario files.
-    pub fn name(self) -> &'static str {
-        match self {
-            Channel::ForceX => "force_x",
-            Channel::ForceY => "force_y",
-            Channel::ForceZ => "force_z",
-            Channel::TorqueX => "torque_x",
-            Channel::TorqueY => "torque_y",
-            Channel::TorqueZ => "torque_z",
-        }
-    }
-}
-
 /// The time profile of a disturbance, with its times as plant-step counts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Profile {
@@ -100,15 +76,6 @@ impl Profile {
             }
         }
     }
-
-    /// The first step at which this profile may be non-zero (the gust onset).
-    pub fn onset(&self) -> u64 {
-        match *self {
-            Profile::Step { start, .. }
-            | Profile::Pulse { start, .. }
-            | Profile::Sine { start, .. } => start,
-        }
-    }
 }
 
 /// One disturbance: a profile on a channel.
@@ -139,11 +106,6 @@ impl Disturbances {
     /// A set of disturbances (they add up).
     pub fn new(items: Vec<Disturbance>) -> Self {
         Self { items }
-    }
-
-    /// The disturbances, in file order.
-    pub fn items(&self) -> &[Disturbance] {
-        &self.items
     }
 
     /// The total wrench at plant step `k`, t = k h [s].

@@ -155,14 +155,9 @@ pub fn attitude_error(eta: &Vector3<f64>, reference: &Vector3<f64>) -> Vector3<f
     e
 }
 
-/// Euler angles [φ, θ, ψ] [rad] of a rotation matrix (simulation.md): φ = atan2(R32, R33),
-/// θ = asin(clamp(−R31, −1, 1)), ψ = atan2(R21, R11) mapped to (−π, π].
-pub fn euler_from_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
-    euler_from_entries(r[(0, 0)], r[(1, 0)], r[(2, 0)], r[(2, 1)], r[(2, 2)])
-}
-
-/// Euler angles of a unit quaternion (body → inertial): the formulas of
-/// [`euler_from_rotation`] on the five entries of R(q) that they need.
+/// Euler angles [φ, θ, ψ] [rad] of a unit quaternion (body → inertial) by the formulas of
+/// simulation.md, φ = atan2(R32, R33), θ = asin(clamp(−R31, −1, 1)), ψ = atan2(R21, R11) mapped
+/// to (−π, π], on the five entries of R(q) that they need.
 pub fn euler_from_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
     euler_from_entries(

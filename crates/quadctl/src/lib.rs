@@ -4,8 +4,9 @@
 //! Rubio, *Automatica* 46 (2010) 29–39, with its simulated plant, the integral backstepping
 //! baseline it is compared with, and the indexes of its tables.
 //!
-//! Equation numbers (S1)…(S23) refer to the project specification (`shared/spec/`), which
-//! restates the paper with its typos fixed; "paper (n)" is the paper's own numbering.
+//! Equation numbers (S1)…(S32) refer to the project's documentation, `docs/` in the repository
+//! and the [`docs`] module here (index: `docs/README.md`), which restates the paper with its typos
+//! fixed; "paper (n)" is the paper's own numbering.
 //!
 //! ## Frames and units
 //! SI units everywhere (m, s, kg, N, N·m, rad). Inertial frame: x, y horizontal, **z up**,
@@ -17,15 +18,23 @@
 //! - [`model`]: kinematics, design model, plant, actuator, disturbances, parameters;
 //! - [`integrate`]: one RK4 step;
 //! - [`control`]: the controllers (attitude-reference filter, nonlinear H∞);
+//! - [`docs`]: the documentation pages (models, control laws, simulation, metrics, file formats);
 //!
 //! Errors: configuration problems are [`error::ConfigError`] (with the scenario key), controller
 //! failures are [`error::ControlError`]; the library does not panic on bad input.
 
+#![deny(missing_docs)]
+
 pub mod control;
+pub mod docs;
+// Not yet `missing_docs`-clean: the fields of the `Rule` and `ControlError` variants (being
+// reworked into typed parameter errors) and of `model::Profile`'s variants.
+#[allow(missing_docs)]
 pub mod error;
 pub mod grid;
 pub mod integrate;
 pub mod metrics;
+#[allow(missing_docs)]
 pub mod model;
 pub mod path;
 pub mod scenario;

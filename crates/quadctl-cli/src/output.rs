@@ -1,4 +1,4 @@
-//! The files of a run (interfaces.md "Output of run"): `trace.csv`, `metrics.json`,
+//! The files of a run (docs/cli.md §2): `trace.csv`, `metrics.json`,
 //! `scenario.toml`.
 
 use anyhow::{Context, Result};
@@ -9,7 +9,7 @@ use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The columns of `trace.csv`: the normative ones of interfaces.md, in order, then ours.
+/// The columns of `trace.csv`: the normative ones of docs/cli.md §2, in order, then ours.
 pub const TRACE_COLUMNS: [&str; 36] = [
     "t_s",
     "x_m",

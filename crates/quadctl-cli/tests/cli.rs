@@ -28,7 +28,7 @@ fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
-/// The normative columns of interfaces.md, in order.
+/// The normative columns of docs/cli.md §2, in order.
 const COLUMNS: &str =
     "t_s,x_m,y_m,z_m,vx_m_s,vy_m_s,vz_m_s,phi_rad,theta_rad,psi_rad,p_rad_s,q_rad_s,r_rad_s,\
 x_ref_m,y_ref_m,z_ref_m,phi_ref_rad,theta_ref_rad,psi_ref_rad,\
@@ -283,7 +283,7 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
         (None, vec!["path.period_s=1e-300"], "path: the reference (position, velocity, acceleration, yaw) is not finite"),
         (None, vec!["controller.hinf.wu=1e-200"], "controller.hinf.wu: this tuning overflows"),
         (Some(String::new()), vec![], "name: is required"),
-        // Every rule of interfaces.md's validation list, one bad value each.
+        // Every rule of docs/scenario-file.md, one bad value each.
         (None, vec!["duration_s=inf"], "duration_s: must be a finite number"),
         (None, vec!["duration_s=0.0"], "duration_s: must be > 0"),
         (None, vec!["duration_s=10.0005"], "duration_s: 10.0005 s is not an integer multiple of timing.plant_step_s"),

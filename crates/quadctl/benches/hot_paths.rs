@@ -118,7 +118,7 @@ fn plant_rk4_step(b: Bencher) {
 }
 
 /// One whole `circle` run (40 000 plant steps, trace in memory, no files), without and with
-/// the per-update wall-clock measurement of metrics.md.
+/// the per-update wall-clock measurement of docs/metrics.md.
 #[divan::bench(args = [false, true], sample_count = 20)]
 fn circle_run(b: Bencher, measure_control_time: bool) {
     let mut sim = common::builtin("circle").build().unwrap();

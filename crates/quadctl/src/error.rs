@@ -22,7 +22,7 @@ pub fn show(value: &f64) -> String {
 }
 
 /// A configuration value that breaks a rule. `key` is the full dotted path of the value in the
-/// scenario file (interfaces.md), e.g. `path.piece[2].duration_s`.
+/// scenario file (docs/scenario-file.md), e.g. `path.piece[2].duration_s`.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[error("{key}: {rule}")]
 pub struct ConfigError {

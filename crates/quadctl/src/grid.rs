@@ -1,4 +1,4 @@
-//! The time grid (simulation.md): every time of a scenario is an integer number of plant steps.
+//! The time grid (docs/simulation.md): every time of a scenario is an integer number of plant steps.
 //!
 //! A time t is on the grid of step h when |t/h − round(t/h)| ≤ 1e-9 · max(1, t/h); it then counts
 //! as round(t/h) steps. At run time t_k = (k as f64) · h and events compare integers.
@@ -10,7 +10,7 @@
 
 use crate::error::{check, ConfigError, Rule};
 
-/// Relative tolerance of the grid test (simulation.md).
+/// Relative tolerance of the grid test (docs/simulation.md).
 pub const GRID_TOLERANCE: f64 = 1e-9;
 
 /// Largest step count of any time (beyond it t/h is no longer decided to 1e-9 anyway).

@@ -1,4 +1,4 @@
-//! One classical Runge–Kutta step (model.md S7: "classical RK4 at step h").
+//! One classical Runge–Kutta step (docs/model.md S7: "classical RK4 at step h").
 //!
 //! The state type is any vector-space element (`Add` + `Mul<f64>`); the derivative has the same
 //! type. The plant renormalises its quaternion after the step, in one place

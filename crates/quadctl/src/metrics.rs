@@ -1,4 +1,4 @@
-//! Performance indexes of a run (metrics.md), computed from every row of its trace.
+//! Performance indexes of a run (docs/metrics.md), computed from every row of its trace.
 //!
 //! Errors are actual − reference: positions against the path at t_k, attitudes against ηr (the
 //! filter output the attitude loop tracks), yaw wrapped. A diverged run uses the rows before
@@ -165,7 +165,7 @@ pub fn usable_rows(trace: &Trace) -> &[TraceRow] {
     &trace.rows[..end]
 }
 
-/// Computes every index of metrics.md from `trace` and the measured `times`.
+/// Computes every index of docs/metrics.md from `trace` and the measured `times`.
 pub fn compute(trace: &Trace, times: &ControlTimes) -> Metrics {
     let rows = usable_rows(trace);
     let mut m = Metrics {
@@ -179,7 +179,7 @@ pub fn compute(trace: &Trace, times: &ControlTimes) -> Metrics {
         return m;
     };
     m.duration_s = last.t - first.t;
-    // The final window [T − 4 s, T] decided on step counts, not floats (simulation.md).
+    // The final window [T − 4 s, T] decided on step counts, not floats (docs/simulation.md).
     let window_steps = if trace.plant_step > 0.0 {
         (FINAL_WINDOW_S / trace.plant_step).round() as u64
     } else {

@@ -1,4 +1,4 @@
-//! The attitude loop (S20–S22) against control.md's closed-form numbers and the independent
+//! The attitude loop (S20–S22) against docs/control.md's closed-form numbers and the independent
 //! implementation in `tests/data/control.json` (`hinf`, `filter`).
 
 mod common;
@@ -22,7 +22,7 @@ fn hinf_gains_at_hover_equal_control_md() {
         .rotational_model()
         .terms(&EulerTrig::new(&Vector3::zeros()), &Vector3::zeros());
     let k = gains.feedback_matrices(&terms).unwrap();
-    // control.md §4: roll/pitch (K_D, K_P, K_I) = (143.9745, 3741.4837, 10000), yaw
+    // docs/control.md §4: roll/pitch (K_D, K_P, K_I) = (143.9745, 3741.4837, 10000), yaw
     // (85.7734, 1828.8018, 4761.9048), printed to 4 decimals.
     let expect = [
         (143.9745, 3741.4837, 10000.0),
@@ -56,7 +56,7 @@ fn hinf_gains_at_hover_equal_control_md() {
     }
     assert!((k.k_d - Matrix3::from_diagonal(&k.k_d.diagonal())).amax() == 0.0);
     // The closed-loop poles: −1/(ωu² I) and the roots of ω1 s² + √(ω2²+2ω1ω3) s + ω3, printed in
-    // control.md to 5 digits; each is a root of s³ + K_D s² + K_P s + K_I.
+    // docs/control.md to 5 digits; each is a root of s³ + K_D s² + K_P s + K_I.
     let (w1, w3) = (0.1, 9.0);
     let lin = (9.0f64 + 2.0 * w1 * w3).sqrt();
     let disc = (lin * lin - 4.0 * w1 * w3).sqrt();

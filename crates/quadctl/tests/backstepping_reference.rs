@@ -1,5 +1,5 @@
 //! The integral backstepping baseline (S23): reference vectors, the gain matching of
-//! control.md §5, and equality of its hover feedback with the cascade's.
+//! docs/control.md §5, and equality of its hover feedback with the cascade's.
 
 mod common;
 use common::*;
@@ -52,7 +52,7 @@ fn attitude_law_matches_reference_vectors() {
 }
 
 /// The cascade's hover feedback per axis: attitude (K_P, K_D, K_I) of (S22); x, y: g · K_xy;
-/// z: K_z / m (control.md §5).
+/// z: K_z / m (docs/control.md §5).
 fn cascade_feedback() -> [[f64; 3]; 6] {
     let v = VehicleParams::paper();
     let esspc = Esspc::new(
@@ -86,7 +86,7 @@ fn gain_matching_reproduces_the_tabled_defaults() {
     for (axis, (target, row)) in cascade_feedback().iter().zip(tabled).enumerate() {
         let g = gain_match(target[0], target[1], target[2]).unwrap();
         // The table prints 4 decimals, and was computed from the E-SSPC gains as printed in
-        // control.md (5 decimals): together a few 1e-5 relative.
+        // docs/control.md (5 decimals): together a few 1e-5 relative.
         for (got, want) in [g.c1, g.c2, g.lambda].iter().zip(row) {
             assert!(
                 (got - want).abs() < 3e-5 * want.abs().max(1.0),

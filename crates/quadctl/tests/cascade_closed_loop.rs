@@ -1,4 +1,4 @@
-//! The whole cascade on the paper's circle (scenarios.md `circle`), and hover.
+//! The whole cascade on the paper's circle (docs/scenario-file.md §3, `circle`), and hover.
 
 mod common;
 

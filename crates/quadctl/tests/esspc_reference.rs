@@ -1,4 +1,4 @@
-//! The E-SSPC (S13–S19) against control.md, `tests/data/control.json` (`esspc`, `inversion`),
+//! The E-SSPC (S13–S19) against docs/control.md, `tests/data/control.json` (`esspc`, `inversion`),
 //! brute-force roll-outs of its model and the definition of its cost.
 
 mod common;
@@ -33,7 +33,7 @@ fn esspc(terminal: Terminal, integral: bool) -> Esspc {
 #[test]
 fn hover_gains_with_dare_equal_control_md() {
     let c = esspc(Terminal::Dare, true);
-    // control.md (S18): height K = [11.82298, 5.57192, 11.18962]; one x–y axis
+    // docs/control.md (S18): height K = [11.82298, 5.57192, 11.18962]; one x–y axis
     // K = [0.95608, 0.72964, 0.42996] (ũ = −K x), printed to 5 decimals.
     let want_z = [11.82298, 5.57192, 11.18962];
     let want_xy = [0.95608, 0.72964, 0.42996];

@@ -1,4 +1,4 @@
-//! The indexes of metrics.md against values worked out by hand on a small synthetic trace.
+//! The indexes of docs/metrics.md against values worked out by hand on a small synthetic trace.
 
 use nalgebra::Vector3;
 use quadctl::metrics::{compute, percentiles};

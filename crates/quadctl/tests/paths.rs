@@ -1,5 +1,5 @@
-//! Reference paths (scenarios.md): analytic derivatives against finite differences, and the
-//! joins of the `stretches` pieces where scenarios.md puts them.
+//! Reference paths (docs/scenario-file.md §2–3): analytic derivatives against finite differences, and the
+//! joins of the `stretches` pieces where docs/scenario-file.md §3 puts them.
 
 use nalgebra::Vector3;
 use quadctl::path::{Circle, Path, PieceConfig, PieceKind, Pieces};
@@ -18,7 +18,7 @@ fn piece(kind: PieceKind, duration_s: f64) -> PieceConfig {
     }
 }
 
-/// The `stretches` path of scenarios.md.
+/// The `stretches` path of docs/scenario-file.md §3.
 fn stretches() -> Pieces {
     let mut p = vec![
         piece(PieceKind::Hold, 5.0),

@@ -1,4 +1,4 @@
-//! The baseline: integral backstepping (Bouabdallah & Siegwart, IROS 2007; control.md §5, S23).
+//! The baseline: integral backstepping (Bouabdallah & Siegwart, IROS 2007; docs/control.md §5, S23).
 //!
 //! | code | paper | meaning | unit |
 //! | --- | --- | --- | --- |
@@ -82,7 +82,7 @@ impl AxisGains {
 
 /// The gains (c₁, c₂, λ) whose feedback (S23) is (k_p, k_d, k_i): the real root c₁ ∈ (0, k_d)
 /// of c₁³ − 2k_d c₁² + (k_d² + k_p − 1) c₁ + k_i − (k_p − 1) k_d = 0 with c₂ = k_d − c₁ > 0 and
-/// λ = k_i / c₂ ≥ 0, the smallest c₁ if several (control.md §5). `None` if there is none.
+/// λ = k_i / c₂ ≥ 0, the smallest c₁ if several (docs/control.md §5). `None` if there is none.
 pub fn gain_match(k_p: f64, k_d: f64, k_i: f64) -> Option<AxisGains> {
     let f = |c: f64| {
         c * c * c - 2.0 * k_d * c * c + (k_d * k_d + k_p - 1.0) * c + k_i - (k_p - 1.0) * k_d
@@ -132,7 +132,7 @@ pub struct BacksteppingGains {
 }
 
 impl Default for BacksteppingGains {
-    /// The gain-matched defaults of control.md §5 (same linear feedback at hover as the default
+    /// The gain-matched defaults of docs/control.md §5 (same linear feedback at hover as the default
     /// cascade at Δt = 0.05 s), as tabled there.
     fn default() -> Self {
         Self {
@@ -233,7 +233,7 @@ impl PositionController for BacksteppingPosition {
         let cos_tilt = m.eta[0].cos() * m.eta[1].cos();
         let (thrust, thrust_limited) = self.limits.clamp_thrust(mass * (g + v.z) / cos_tilt);
         // The floor guards the division when a downward step asks for near free fall
-        // (control.md §5); `f64::max` would turn a NaN thrust into the floor, so a NaN is kept.
+        // (docs/control.md §5); `f64::max` would turn a NaN thrust into the floor, so a NaN is kept.
         let divisor = if thrust.is_nan() {
             thrust
         } else {
@@ -250,7 +250,7 @@ impl PositionController for BacksteppingPosition {
             self.limits.tilt_max,
         )?;
         // χ after the control of this sample; anti-windup freezes χx, χy at the tilt limit and
-        // χz at the thrust limit (control.md §2).
+        // χz at the thrust limit (docs/control.md §2).
         self.chi.advance(&e1, command.limited_axes());
         Ok(command)
     }
@@ -326,7 +326,7 @@ impl AttitudeController for BacksteppingAttitude {
                 what: "tau_eta",
             });
         }
-        // Anti-windup (control.md §2): χ_i frozen while the actuator clamps body torque i.
+        // Anti-windup (docs/control.md §2): χ_i frozen while the actuator clamps body torque i.
         self.chi.advance(&e1, input.torque_saturated);
         Ok(tau)
     }

@@ -182,7 +182,7 @@ mod tests {
 
     #[test]
     fn step_peak_acceleration_is_0_2306_omega_squared() {
-        // control.md §3: a step Δ gives a peak η̈r of 0.2306 ωf² Δ (continuous time; at 1 ms the
+        // docs/control.md §3: a step Δ gives a peak η̈r of 0.2306 ωf² Δ (continuous time; at 1 ms the
         // sampled peak is within 0.1 %).
         let mut f = AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 1e-4).unwrap();
         f.reset(&Vector3::zeros());

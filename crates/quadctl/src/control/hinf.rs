@@ -210,7 +210,7 @@ impl AttitudeController for HinfAttitude {
                 what: "tau_eta",
             });
         }
-        // Anti-windup (control.md §2): σ_i frozen while the actuator clamps body torque i.
+        // Anti-windup (docs/control.md §2): σ_i frozen while the actuator clamps body torque i.
         self.sigma.advance(&e, input.torque_saturated);
         Ok(tau)
     }

@@ -1,5 +1,5 @@
 //! The integral states of the controllers — σ of the E-SSPC and of the H∞ law, χ of
-//! backstepping — with the one update rule they share (control.md §2, S13, S21, S23):
+//! backstepping — with the one update rule they share (docs/control.md §2, S13, S21, S23):
 //! after each update, x_i ← x_i + step · e_i, unless integral action is off, or anti-windup is
 //! on and the limit of axis i's channel was active at this update.
 

@@ -1,4 +1,4 @@
-//! The controllers of the cascade (control.md, the paper's Fig. 2):
+//! The controllers of the cascade (docs/control.md, the paper's Fig. 2):
 //!
 //! ```text
 //! path ─► trajectory generator ─► position controller ─U1, ηc─► attitude-reference filter ─► attitude controller ─τηa─► actuator

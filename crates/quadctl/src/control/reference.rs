@@ -1,4 +1,4 @@
-//! The trajectory generator: the virtual reference vehicle of paper (32) (control.md §1).
+//! The trajectory generator: the virtual reference vehicle of paper (32) (docs/control.md §1).
 //!
 //! The virtual vehicle has the design model, no disturbance and a stabilised attitude, so the
 //! inputs that make it fly the path are (S12)

@@ -1,4 +1,4 @@
-//! The design model (paper §2, model.md §2): what the controllers know.
+//! The design model (paper §2, docs/model.md §2): what the controllers know.
 //!
 //! | code | paper | meaning | unit |
 //! | --- | --- | --- | --- |

@@ -1,7 +1,7 @@
 //! Disturbances on the six degrees of freedom (S10): the paper's gusts Ax, Ay, Az (forces,
 //! inertial frame) and Ap, Aq, Ar (torques, body frame).
 //!
-//! Times are integer plant-step counts (simulation.md): a step with onset step n acts on plant
+//! Times are integer plant-step counts (docs/simulation.md): a step with onset step n acts on plant
 //! steps k ≥ n; a value is held over a plant step at its value at t_k.
 
 use nalgebra::Vector3;

@@ -1,4 +1,4 @@
-//! Kinematics shared by the design model and the plant (model.md §1, simulation.md
+//! Kinematics shared by the design model and the plant (docs/model.md §1, docs/simulation.md
 //! "Euler angles and quaternions").
 //!
 //! | code | paper | meaning | unit |
@@ -156,7 +156,7 @@ pub fn attitude_error(eta: &Vector3<f64>, reference: &Vector3<f64>) -> Vector3<f
 }
 
 /// Euler angles [φ, θ, ψ] [rad] of a unit quaternion (body → inertial) by the formulas of
-/// simulation.md, φ = atan2(R32, R33), θ = asin(clamp(−R31, −1, 1)), ψ = atan2(R21, R11) mapped
+/// docs/simulation.md, φ = atan2(R32, R33), θ = asin(clamp(−R31, −1, 1)), ψ = atan2(R21, R11) mapped
 /// to (−π, π], on the five entries of R(q) that they need.
 pub fn euler_from_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     let (w, x, y, z) = (q.w, q.i, q.j, q.k);
@@ -205,7 +205,7 @@ fn euler_from_entries(r11: f64, r21: f64, r31: f64, r32: f64, r33: f64) -> Vecto
     Vector3::new(phi, theta, psi)
 }
 
-/// q = q_z(ψ) ⊗ q_y(θ) ⊗ q_x(φ) (simulation.md), consistent with (S1).
+/// q = q_z(ψ) ⊗ q_y(θ) ⊗ q_x(φ) (docs/simulation.md), consistent with (S1).
 pub fn quaternion_from_euler(eta: &Vector3<f64>) -> UnitQuaternion<f64> {
     let (sf, cf) = (0.5 * eta[0]).sin_cos();
     let (st, ct) = (0.5 * eta[1]).sin_cos();

@@ -1,4 +1,4 @@
-//! The two models of model.md, kept apart: the **design model** the controllers know
+//! The two models of docs/model.md, kept apart: the **design model** the controllers know
 //! ([`design`], nominal [`params::VehicleParams`]) and the **plant** the simulator integrates
 //! ([`plant`], uncertain [`params::PlantParams`], [`actuator`] limits, [`disturbance`]s).
 

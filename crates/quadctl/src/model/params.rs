@@ -1,4 +1,4 @@
-//! Physical parameters: the nominal vehicle the controllers are designed for (model.md §2) and
+//! Physical parameters: the nominal vehicle the controllers are designed for (docs/model.md §2) and
 //! the uncertain plant the simulator integrates (S8).
 
 use super::design::RotationalModel;

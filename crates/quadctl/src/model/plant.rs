@@ -34,7 +34,7 @@ pub struct PlantState {
     pub body_rate: Vector3<f64>,
 }
 
-/// The full-state measurement the controllers receive (model.md §3): p, v, η from q, η̇ = W⁻¹ ω.
+/// The full-state measurement the controllers receive (docs/model.md §3): p, v, η from q, η̇ = W⁻¹ ω.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement {
     /// Position [m].
@@ -188,7 +188,7 @@ impl Plant {
     }
 
     /// One RK4 step of length `h` [s] with the input and the wrench held (zero-order hold,
-    /// simulation.md step 5), then q renormalised.
+    /// docs/simulation.md §2 step 5), then q renormalised.
     #[inline]
     pub fn step(
         &self,

@@ -1,4 +1,4 @@
-//! The parametric circle of paper §6 (scenarios.md `circle`):
+//! The parametric circle of paper §6 (docs/scenario-file.md §3, `circle`):
 //!
 //! ```text
 //! x = cx + r cos ωt,   y = cy + r sin ωt,   z = z_mean − z_amplitude cos ωt,   ψ = yaw,   ω = 2π/period

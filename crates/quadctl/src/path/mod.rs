@@ -1,4 +1,4 @@
-//! Reference paths (scenarios.md): a path gives ξr(t), ξ̇r(t), ξ̈r(t) and ψr(t), with analytic
+//! Reference paths (docs/scenario-file.md §2–3): a path gives ξr(t), ξ̇r(t), ξ̈r(t) and ψr(t), with analytic
 //! derivatives.
 //!
 //! - [`circle::Circle`]: the paper's parametric circle (paper §6, first simulation);

@@ -1,4 +1,4 @@
-//! A path made of pieces (scenarios.md `stretches`).
+//! A path made of pieces (docs/scenario-file.md §3, `stretches`).
 //!
 //! Piece i covers [t_i, t_i + duration_i); the last one also covers its end instant, and after it
 //! the path holds its end point with zero derivatives. `line`, `smooth` and `arc` start where the

@@ -1,5 +1,5 @@
-//! A scenario: everything one run needs, as the scenario file states it (interfaces.md
-//! "Scenario file"), and its validation into a [`Simulation`].
+//! A scenario: everything one run needs, as the scenario file states it (docs/scenario-file.md,
+//! "Keys"), and its validation into a [`Simulation`].
 //!
 //! The types derive `serde` behind the `serde` feature, with `deny_unknown_fields` and the
 //! paper's values as defaults; parsing a file is the caller's business (the CLI reads TOML).

@@ -1,5 +1,5 @@
-//! The tables of a scenario file (interfaces.md "Scenario file"). Every key carries its unit and
-//! has the paper's value as default (scenarios.md).
+//! The tables of a scenario file (docs/scenario-file.md). Every key carries its unit and
+//! has the paper's value as default (docs/scenario-file.md).
 
 use crate::control::{CommandLimits, EsspcTuning, FilterKind, HinfTuning};
 use crate::error::{check, ConfigError, Rule};
@@ -321,7 +321,7 @@ pub struct ControllerConfig {
     pub thrust_min_n: f64,
     /// The controller's highest thrust [N].
     pub thrust_max_n: f64,
-    /// Freeze integrators whose channel is saturated (control.md §2; the paper has none).
+    /// Freeze integrators whose channel is saturated (docs/control.md §2; the paper has none).
     pub anti_windup: bool,
     /// `[controller.esspc]`.
     pub esspc: EsspcTuning,

@@ -1,4 +1,4 @@
-//! The multi-rate loop of simulation.md. One plant step k (t_k = k h), k = 0 … N − 1:
+//! The multi-rate loop of docs/simulation.md. One plant step k (t_k = k h), k = 0 … N − 1:
 //!
 //! 1. measure p, v, η (from q), η̇ = W⁻¹ ω;
 //! 2. if k is a multiple of Δt/h: the position controller, with the path at t_k → U1, ηc;
@@ -25,7 +25,7 @@ use std::time::Instant;
 /// Every position update is timed, and every n-th attitude update: two clock reads cost
 /// ≈ 50 ns, a tenth of a whole plant step, so timing all 40 000 inner updates of a circle run
 /// would slow it by ~12 %; one in 8 still gives 5 000 samples for the median and p99 of
-/// metrics.md.
+/// docs/metrics.md.
 pub const ATTITUDE_TIMING_EVERY: u64 = 8;
 
 /// Everything a run needs, built from a scenario or by hand.
@@ -47,7 +47,7 @@ pub struct Simulation {
     pub initial: PlantState,
     /// The validity set (S11).
     pub limits: ValidityLimits,
-    /// Measure the wall time of the controller updates (metrics.md "control time"): every
+    /// Measure the wall time of the controller updates (docs/metrics.md "control time"): every
     /// position update and every [`ATTITUDE_TIMING_EVERY`]-th attitude update.
     pub measure_control_time: bool,
 }
@@ -291,7 +291,7 @@ fn row(
     held: &Held,
     position_update: bool,
 ) -> TraceRow {
-    // Logged ψ references are wrapped to (−π, π] (simulation.md).
+    // Logged ψ references are wrapped to (−π, π] (docs/simulation.md).
     let mut eta_ref = held.reference.eta;
     eta_ref[2] = wrap_angle(eta_ref[2]);
     let mut eta_cmd = held.position.attitude;

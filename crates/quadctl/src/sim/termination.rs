@@ -1,4 +1,4 @@
-//! How a run ends (simulation.md "Termination", S11).
+//! How a run ends (docs/simulation.md §6, S11).
 
 use std::fmt;
 

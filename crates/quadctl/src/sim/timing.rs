@@ -1,4 +1,4 @@
-//! The rates of the multi-rate loop (simulation.md), as integer step counts.
+//! The rates of the multi-rate loop (docs/simulation.md), as integer step counts.
 
 use crate::error::{check, ConfigError, Rule};
 use crate::grid;

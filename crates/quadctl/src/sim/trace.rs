@@ -1,4 +1,4 @@
-//! The trace of a run (simulation.md "The trace"): row k holds the state measured at t_k, the
+//! The trace of a run (docs/simulation.md §3): row k holds the state measured at t_k, the
 //! path at t_k, and the commands in force over [t_k, t_k+1).
 
 use nalgebra::Vector3;

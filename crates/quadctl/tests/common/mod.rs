@@ -1,5 +1,5 @@
 //! Shared helpers of the integration tests: loading the reference vectors of
-//! `shared/spec/vectors/` (copied into `tests/data/`).
+//! `tests/data/` (written by `tools/reference_vectors.py`; see `tests/data/README.md`).
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};

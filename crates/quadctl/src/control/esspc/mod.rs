@@ -252,7 +252,7 @@ impl PositionController for Esspc {
             self.limits.tilt_max,
         )?;
         // σ after the control of this sample (S13); anti-windup freezes σz at the thrust limit
-        // and σx, σy at the tilt limit (control.md §2).
+        // and σx, σy at the tilt limit (docs/control.md §2).
         self.sigma.advance(&e, command.limited_axes());
         Ok(command)
     }

@@ -1,4 +1,6 @@
-//! Performance indexes of a run (metrics.md), computed from every row of its trace.
+//! Performance indexes of a run (`docs/metrics.md`), computed from every row of its trace, and,
+//! apart from them, the statistics of the measured control times (the one non-deterministic
+//! output of a run, written to `timing.json`, not `metrics.json`).
 //!
 //! Errors are actual − reference: positions against the path at t_k, attitudes against ηr (the
 //! filter output the attitude loop tracks), yaw wrapped. A diverged run uses the rows before
@@ -12,9 +14,13 @@
 //! | final max error | max \|e\| over the rows with t ∈ [T − 4 s, T] |
 //! | IADU | Σ \|u(k) − u(k−1)\| over the commanded U1 (after the controller's clamp) and τηa |
 //! | saturation fractions | plant steps with an actuator clamp; position updates with the thrust / tilt limit |
-//! | control time | median and 99th percentile of one position / attitude update [µs] |
+//!
+//! [`control_time`] gives the median and 99th percentile of one position / attitude update [µs].
 
+use crate::analysis::Window;
 use crate::sim::{ControlTimes, Trace, TraceRow};
+
+pub use crate::analysis::usable_rows;
 
 /// Length of the final window of `final_max_error` [s].
 pub const FINAL_WINDOW_S: f64 = 4.0;
@@ -119,8 +125,6 @@ pub struct Metrics {
     pub thrust_limit_fraction: f64,
     /// Fraction of position updates with ū scaled to the tilt limit.
     pub tilt_limit_fraction: f64,
-    /// Measured update times.
-    pub control_time_us: ControlTime,
 }
 
 fn errors(row: &TraceRow) -> [f64; 6] {
@@ -155,36 +159,24 @@ pub fn percentiles(samples: &[f64]) -> Percentiles {
     }
 }
 
-/// The rows the metrics use: all, or those before the first non-finite row.
-pub fn usable_rows(trace: &Trace) -> &[TraceRow] {
-    let end = trace
-        .rows
-        .iter()
-        .position(|r| !r.is_finite())
-        .unwrap_or(trace.rows.len());
-    &trace.rows[..end]
+/// Median and 99th percentile of the measured update times of each loop [µs] (0 for a loop
+/// that was not timed).
+pub fn control_time(times: &ControlTimes) -> ControlTime {
+    ControlTime {
+        position: percentiles(&times.position_us),
+        attitude: percentiles(&times.attitude_us),
+    }
 }
 
-/// Computes every index of metrics.md from `trace` and the measured `times`.
-pub fn compute(trace: &Trace, times: &ControlTimes) -> Metrics {
+/// Computes every index of `docs/metrics.md` from `trace`: a function of the trace alone, so
+/// the same run gives bit-identical metrics.
+pub fn compute(trace: &Trace) -> Metrics {
     let rows = usable_rows(trace);
-    let mut m = Metrics {
-        control_time_us: ControlTime {
-            position: percentiles(&times.position_us),
-            attitude: percentiles(&times.attitude_us),
-        },
-        ..Metrics::default()
-    };
+    let mut m = Metrics::default();
     let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
         return m;
     };
     m.duration_s = last.t - first.t;
-    // The final window [T − 4 s, T] decided on step counts, not floats (simulation.md).
-    let window_steps = if trace.plant_step > 0.0 {
-        (FINAL_WINDOW_S / trace.plant_step).round() as u64
-    } else {
-        0
-    };
     let mut ise = [0.0; 6];
     let mut iae = [0.0; 6];
     let mut iadu = [0.0; 4];
@@ -206,13 +198,15 @@ pub fn compute(trace: &Trace, times: &ControlTimes) -> Metrics {
             }
             prev_u = u;
         }
-        if row.step + window_steps >= last.step {
-            for i in 0..6 {
-                final_max[i] = final_max[i].max(e[i].abs());
-            }
-        }
         prev_e = e;
         prev_t = row.t;
+    }
+    // The final window [T − 4 s, T], decided on step counts, not floats.
+    for row in Window::Last(FINAL_WINDOW_S).rows(trace) {
+        let e = errors(row);
+        for i in 0..6 {
+            final_max[i] = final_max[i].max(e[i].abs());
+        }
     }
     let rmse = ise.map(|v| {
         if m.duration_s > 0.0 {

@@ -3,6 +3,7 @@
 //! integral action, inertia uncertainty, actuator clamps.
 
 use nalgebra::Vector3;
+use quadctl::analysis::{self, Signal, Window};
 use quadctl::control::{
     AttitudeFilter, Cascade, FilterKind, HinfAttitude, HinfTuning, PositionCommand,
     PositionController,
@@ -116,17 +117,12 @@ fn fly(case: Case) -> RunOutput {
 
 /// Largest |η − ηc| and |η − ηr| over the rows with t ≥ `from`.
 fn worst_error_after(out: &RunOutput, from: f64) -> f64 {
-    out.trace
-        .rows
-        .iter()
-        .filter(|r| r.t >= from)
-        .map(|r| {
-            let to_ref = r.attitude_error().amax();
-            let mut to_cmd = r.eta - r.eta_cmd;
-            to_cmd[2] = quadctl::model::kinematics::wrap_angle(to_cmd[2]);
-            to_ref.max(to_cmd.amax())
-        })
-        .fold(0.0, f64::max)
+    let w = Window::From(from);
+    analysis::max_error(&out.trace, w, Signal::Attitude).max(analysis::max_error(
+        &out.trace,
+        w,
+        Signal::AttitudeToCommand,
+    ))
 }
 
 #[test]
@@ -140,6 +136,11 @@ fn hinf_settles_after_a_0_3_rad_step_in_each_angle() {
         });
         let e = worst_error_after(&out, 3.0);
         assert!(e < 1e-3, "axis {axis}: |e| = {e:e} rad after 3 s");
+        // Settled to 1 mrad of the command within 3 s, and not at once.
+        let settle =
+            analysis::settle_time(&out.trace, Window::All, Signal::AttitudeToCommand, 1e-3)
+                .unwrap();
+        assert!(settle > 0.1 && settle < 3.0, "axis {axis}: settles at {settle} s");
         // It really moved: the step was not trivially satisfied.
         let last = out.trace.rows.last().unwrap();
         assert!((last.eta[axis] - 0.3).abs() < 1e-3);

@@ -1,14 +1,14 @@
-//! The whole cascade on the paper's circle (scenarios.md `circle`), and hover.
+//! The whole cascade on the paper's circle (the built-in `circle`), and hover.
+//!
+//! Paper §6: "null steady-state error"; we ask for the tolerances of
+//! [`analysis::SteadyError::is_null`] (5 mm and 2 mrad) over the last 4 s, once the last gust
+//! (30 s) has settled.
 
 mod common;
 
+use quadctl::analysis::{self, Signal, SteadyError, Window, LOST_POSITION_M};
 use quadctl::scenario::ControllerKind;
 use quadctl::sim::RunOutput;
-
-/// Paper §6: "null steady-state error"; we ask for 5 mm and 2 mrad once the last gust (30 s)
-/// has settled.
-const POSITION_TOL_M: f64 = 5e-3;
-const ATTITUDE_TOL_RAD: f64 = 2e-3;
 
 fn circle(scale: f64, integral: bool, kind: ControllerKind) -> RunOutput {
     let mut s = common::builtin("circle");
@@ -21,39 +21,16 @@ fn circle(scale: f64, integral: bool, kind: ControllerKind) -> RunOutput {
     out
 }
 
-/// Largest |position error| and |attitude error| over t ∈ [36, 40] s.
-fn steady_errors(out: &RunOutput) -> (f64, f64) {
-    out.trace
-        .rows
-        .iter()
-        .filter(|r| r.t >= 36.0)
-        .fold((0.0, 0.0), |(p, a), r| {
-            (
-                p.max(r.position_error().amax()),
-                a.max(r.attitude_error().amax()),
-            )
-        })
-}
-
-/// Smallest distance to the path over t ∈ [36, 40] s.
-fn smallest_distance(out: &RunOutput) -> f64 {
-    out.trace
-        .rows
-        .iter()
-        .filter(|r| r.t >= 36.0)
-        .map(|r| r.position_error().norm())
-        .fold(f64::INFINITY, f64::min)
+/// Largest |position error| and |attitude error| over the last 4 s (t ∈ [36, 40] s).
+fn steady_errors(out: &RunOutput) -> SteadyError {
+    analysis::steady_error(&out.trace, Window::Last(4.0))
 }
 
 #[test]
 fn circle_with_integral_action_has_null_steady_error_for_every_parameter_set() {
     for scale in [0.7, 1.0, 1.3] {
-        let (p, a) = steady_errors(&circle(scale, true, ControllerKind::MpcHinf));
-        assert!(p < POSITION_TOL_M, "scale {scale}: position error {p:e} m");
-        assert!(
-            a < ATTITUDE_TOL_RAD,
-            "scale {scale}: attitude error {a:e} rad"
-        );
+        let e = steady_errors(&circle(scale, true, ControllerKind::MpcHinf));
+        assert!(e.is_null(), "scale {scale}: {e:?}");
     }
 }
 
@@ -61,27 +38,33 @@ fn circle_with_integral_action_has_null_steady_error_for_every_parameter_set() {
 fn circle_without_integral_action_never_returns_to_the_path() {
     let out = circle(1.0, false, ControllerKind::MpcHinf);
     // On the path before the first gust (5 s) …
-    let before = out
-        .trace
-        .rows
-        .iter()
-        .filter(|r| r.t >= 4.0 && r.t < 5.0)
-        .map(|r| r.position_error().norm())
-        .fold(0.0, f64::max);
-    assert!(before < 0.05, "distance {before} m before the first gust");
-    // … and it stays off it through the end of the run.
-    let d = smallest_distance(&out);
+    let before = analysis::distance(
+        &out.trace,
+        Window::Between {
+            from_s: 4.0,
+            to_s: 5.0,
+        },
+    )
+    .unwrap()
+    .max_m;
     assert!(
-        d > 0.05,
+        before < LOST_POSITION_M,
+        "distance {before} m before the first gust"
+    );
+    // … and it stays off it through the end of the run.
+    let d = analysis::distance(&out.trace, Window::Last(4.0))
+        .unwrap()
+        .min_m;
+    assert!(
+        d > LOST_POSITION_M,
         "smallest distance {d} m: the vehicle should stay off the path"
     );
 }
 
 #[test]
 fn backstepping_tracks_the_circle_with_null_steady_error() {
-    let (p, a) = steady_errors(&circle(1.0, true, ControllerKind::Backstepping));
-    assert!(p < POSITION_TOL_M, "position error {p:e} m");
-    assert!(a < ATTITUDE_TOL_RAD, "attitude error {a:e} rad");
+    let e = steady_errors(&circle(1.0, true, ControllerKind::Backstepping));
+    assert!(e.is_null(), "{e:?}");
 }
 
 /// The built-in circle turned into a hover at (0, 0, 1) m, started there, level: a circle of
@@ -127,22 +110,14 @@ fn hover_holds_under_the_papers_gusts_with_uncertain_mass_and_cross_inertia() {
         let out = s.build().unwrap().run();
         assert!(out.termination.is_completed());
         // The gusts push it off (1 N is 14 % of its weight) …
-        let worst = out
-            .trace
-            .rows
-            .iter()
-            .map(|r| r.position_error().amax())
-            .fold(0.0, f64::max);
+        let worst = analysis::max_error(&out.trace, Window::All, Signal::Position);
         assert!(
             worst > 0.01,
             "{kind:?}: the gusts should move it ({worst} m)"
         );
         // … and the integral action brings it back to the hover point.
-        let (p, a) = steady_errors(&out);
-        assert!(
-            p < POSITION_TOL_M && a < ATTITUDE_TOL_RAD,
-            "{kind:?}: {p} m, {a} rad"
-        );
+        let e = steady_errors(&out);
+        assert!(e.is_null(), "{kind:?}: {e:?}");
     }
 }
 

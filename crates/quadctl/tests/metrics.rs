@@ -1,7 +1,7 @@
-//! The indexes of metrics.md against values worked out by hand on a small synthetic trace.
+//! The indexes of `docs/metrics.md` against values worked out by hand on a small synthetic trace.
 
 use nalgebra::Vector3;
-use quadctl::metrics::{compute, percentiles};
+use quadctl::metrics::{compute, control_time, percentiles};
 use quadctl::sim::{ControlTimes, Trace, TraceRow};
 
 fn row(k: u64, t: f64, ex: f64, ephi: f64, u1: f64, tau_phi: f64) -> TraceRow {
@@ -53,7 +53,7 @@ fn metrics_equal_hand_computed_values() {
         position_us: vec![3.0, 1.0, 2.0],
         attitude_us: vec![0.5; 10],
     };
-    let m = compute(&trace, &times);
+    let m = compute(&trace);
     // ISE x: ½·1·(0+1) + ½·1·(1+1) + ½·1·(1+4) + ½·1.5·(4+0) = 0.5 + 1 + 2.5 + 3 = 7.
     assert!((m.ise.x - 7.0).abs() < 1e-15, "{}", m.ise.x);
     // IAE x: ½(0+1) + ½(1+1) + ½(1+2) + ¾(2+0) = 0.5 + 1 + 1.5 + 1.5 = 4.5.
@@ -75,8 +75,10 @@ fn metrics_equal_hand_computed_values() {
     assert_eq!(m.actuator_saturation_fraction, 0.25);
     assert!((m.thrust_limit_fraction - 1.0 / 3.0).abs() < 1e-15);
     assert_eq!(m.duration_s, 4.5);
-    assert_eq!(m.control_time_us.position.median, 2.0);
-    assert_eq!(m.control_time_us.attitude.p99, 0.5);
+    let c = control_time(&times);
+    assert_eq!(c.position.median, 2.0);
+    assert_eq!(c.attitude.p99, 0.5);
+    assert_eq!(control_time(&ControlTimes::default()).position.p99, 0.0);
 }
 
 #[test]
@@ -85,13 +87,10 @@ fn a_diverged_trace_uses_the_rows_before_its_first_non_finite_value() {
         .map(|k| row(k, k as f64, 1.0, 0.0, 7.0, 0.0))
         .collect();
     rows[3].torque_cmd.x = f64::NAN;
-    let m = compute(
-        &Trace {
-            rows,
-            plant_step: 1.0,
-        },
-        &ControlTimes::default(),
-    );
+    let m = compute(&Trace {
+        rows,
+        plant_step: 1.0,
+    });
     // Rows 0–2 used: T = 2 s, ISE x = 2.
     assert_eq!(m.duration_s, 2.0);
     assert_eq!(m.ise.x, 2.0);

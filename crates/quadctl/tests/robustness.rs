@@ -13,6 +13,7 @@ use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, Cascade, CommandLimits,
     Esspc, EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionCommand, PositionController,
 };
+use quadctl::analysis::{self, Window};
 use quadctl::metrics;
 use quadctl::model::{Channel, Measurement, VehicleParams};
 use quadctl::path::PathSample;
@@ -37,7 +38,7 @@ fn check_kept_data(out: &RunOutput, t: f64) {
     let last = out.trace.rows.last().unwrap();
     assert_eq!(last.t, t);
     assert!(out.trace.rows.len() > 1);
-    let m = metrics::compute(&out.trace, &out.control_times);
+    let m = metrics::compute(&out.trace);
     assert!(m.duration_s > 0.0 && m.ise.x.is_finite());
 }
 
@@ -91,7 +92,7 @@ fn an_overflowing_disturbance_ends_the_run_non_finite() {
     let (reason, t) = diverged(&out);
     assert_eq!(reason, DivergenceReason::NonFinite);
     // The metrics use the rows before the first non-finite value.
-    let m = metrics::compute(&out.trace, &out.control_times);
+    let m = metrics::compute(&out.trace);
     assert!(m.duration_s < t && m.ise.psi.is_finite());
 }
 
@@ -134,7 +135,7 @@ fn a_nan_command_stops_the_run_non_finite_at_that_step_with_its_row() {
         last.thrust.is_nan(),
         "no clamp turned the NaN into a number"
     );
-    let m = metrics::compute(&out.trace, &out.control_times);
+    let m = metrics::compute(&out.trace);
     assert!((m.duration_s - 0.099).abs() < 1e-12);
 }
 
@@ -270,14 +271,15 @@ proptest! {
     }
 }
 
-/// Overshoot below the stepped reference after the 1 m x step of `stretches` at 32 s [m].
+/// Overshoot past the stepped reference after the 1 m x step of `stretches` at 32 s [m].
 fn x_step_overshoot(out: &RunOutput) -> f64 {
-    out.trace
-        .rows
-        .iter()
-        .filter(|r| r.t >= 32.0 && r.t < 40.0)
-        .map(|r| -r.position_error().x)
-        .fold(0.0, f64::max)
+    let window = Window::Between {
+        from_s: 32.0,
+        to_s: 40.0,
+    };
+    // The step leaves the vehicle behind the new reference: the error starts positive.
+    assert!(window.rows(&out.trace)[0].position_error().x > 0.5);
+    analysis::overshoot(&out.trace, window).x
 }
 
 #[test]

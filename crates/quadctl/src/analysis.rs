@@ -325,7 +325,7 @@ mod tests {
         assert_eq!(all.position_m, 2.0);
         assert!(!all.is_null());
         // Yaw against the command wraps: |6.2 − 2π| = 0.0832 rad, not 6.2.
-        let c = max_error(&t, Window::All, Signal::AttitudeToCommand);
+        let c = max_error(&t, Window::Last(1.0), Signal::AttitudeToCommand);
         assert!((c - (2.0 * std::f64::consts::PI - 6.2)).abs() < 1e-12, "{c}");
     }
 

@@ -3,6 +3,7 @@
 //! Exit status: 0 done; 1 a run diverged (its files are still written); 2 bad input.
 
 mod builtin;
+mod grid;
 mod load;
 mod output;
 mod paper;

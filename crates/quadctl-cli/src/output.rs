@@ -1,15 +1,16 @@
-//! The files of a run (interfaces.md "Output of run"): `trace.csv`, `metrics.json`,
-//! `scenario.toml`.
+//! The files of a run: `trace.csv`, `metrics.json` and `scenario.toml`, which a rerun of the
+//! same scenario reproduces bit for bit, and `timing.json`, the measured wall-clock control
+//! times, which it does not (`docs/simulation.md`).
 
 use anyhow::{Context, Result};
-use quadctl::metrics::Metrics;
+use quadctl::metrics::{ControlTime, Metrics};
 use quadctl::scenario::Scenario;
 use quadctl::sim::{RunOutput, Termination, TraceRow};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The columns of `trace.csv`: the normative ones of interfaces.md, in order, then ours.
+/// The columns of `trace.csv`: the normative ones (`docs/simulation.md`), in order, then ours.
 pub const TRACE_COLUMNS: [&str; 36] = [
     "t_s",
     "x_m",
@@ -172,6 +173,37 @@ pub fn metrics_json(
     Ok(serde_json::to_string_pretty(&file)? + "\n")
 }
 
+/// How many updates of each loop were timed.
+#[derive(Serialize)]
+struct TimedUpdates {
+    position: usize,
+    attitude: usize,
+}
+
+/// `timing.json`.
+#[derive(Serialize)]
+struct TimingFile<'a> {
+    scenario: &'a str,
+    controller: &'a str,
+    control_time_us: &'a ControlTime,
+    timed_updates: TimedUpdates,
+}
+
+/// The JSON text of `timing.json`: median and p99 of one position / attitude update [µs] and
+/// how many updates were timed.
+pub fn timing_json(scenario: &Scenario, run: &RunOutput, times: &ControlTime) -> Result<String> {
+    let file = TimingFile {
+        scenario: &scenario.name,
+        controller: scenario.controller.kind.name(),
+        control_time_us: times,
+        timed_updates: TimedUpdates {
+            position: run.control_times.position_us.len(),
+            attitude: run.control_times.attitude_us.len(),
+        },
+    };
+    Ok(serde_json::to_string_pretty(&file)? + "\n")
+}
+
 /// The TOML text of the resolved scenario (every default written out).
 pub fn scenario_toml(scenario: &Scenario) -> Result<String> {
     let body = toml::to_string(&scenario.resolved()).context("cannot serialise the scenario")?;
@@ -180,12 +212,13 @@ pub fn scenario_toml(scenario: &Scenario) -> Result<String> {
     ))
 }
 
-/// Writes the three files of a run into `dir` (created if needed).
+/// Writes the four files of a run into `dir` (created if needed).
 pub fn write_run(
     dir: &Path,
     scenario: &Scenario,
     run: &RunOutput,
     metrics: &Metrics,
+    times: &ControlTime,
 ) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_trace(
@@ -201,6 +234,7 @@ pub fn write_run(
         "metrics.json",
         metrics_json(scenario, &run.termination, metrics)?,
     )?;
+    write("timing.json", timing_json(scenario, run, times)?)?;
     write("scenario.toml", scenario_toml(scenario)?)?;
     Ok(())
 }

@@ -1,120 +1,19 @@
-//! `quadctl paper`: the run grid of scenarios.md (paper §6), its figures and its report.
-//!
-//! Grid: `circle` for mass/inertia scales {1.0, 0.7, 1.3} × integral action {on, off}, and
-//! `stretches` with `mpc-hinf` and with `backstepping`. The runs are independent and go to the
-//! cores with rayon; a progress bar shows on a terminal, plain lines otherwise.
+//! `quadctl paper`: runs the grid of [`crate::grid`] (paper §6), draws its figures and writes its
+//! report. The runs are independent and go to the cores with rayon; a progress bar shows on a
+//! terminal, plain lines otherwise.
 
+use crate::grid::{self, Finished, Group, GRID_KEYS};
 use crate::load::{self, Source};
 use crate::plot::{self, FigureNames, RunView};
-use crate::{builtin, output, report, run, Failure};
+use crate::report::{self, format};
+use crate::{builtin, output, run, Failure};
 use indicatif::{ProgressBar, ProgressStyle};
-use quadctl::metrics::{self, Metrics};
-use quadctl::scenario::{ControllerKind, Scenario};
-use quadctl::sim::RunOutput;
+use quadctl::metrics;
+use quadctl::scenario::Scenario;
 use rayon::prelude::*;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-/// Which part of paper §6 a run belongs to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Group {
-    /// The first simulation (Figs. 3–7).
-    Circle,
-    /// The second simulation (Figs. 8–12, Tables 1–2).
-    Stretches,
-}
-
-impl Group {
-    /// Its name in `summary.json`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Group::Circle => "circle",
-            Group::Stretches => "stretches",
-        }
-    }
-}
-
-/// One run of the grid.
-#[derive(Debug, Clone)]
-pub struct GridRun {
-    /// Folder name under `runs/`.
-    pub name: String,
-    /// Legend text.
-    pub label: String,
-    /// Which simulation.
-    pub group: Group,
-    /// Mass and inertia scale 1 + δ.
-    pub scale: f64,
-    /// The `--set` overrides that make this run from its built-in scenario.
-    pub sets: Vec<String>,
-}
-
-/// A finished run.
-pub struct Finished {
-    /// Its place in the grid.
-    pub run: GridRun,
-    /// The scenario as run.
-    pub scenario: Scenario,
-    /// Trace and termination.
-    pub output: RunOutput,
-    /// Its indexes.
-    pub metrics: Metrics,
-}
-
-/// The keys the grid varies (they cannot be overridden with `paper --set`).
-pub const GRID_KEYS: [&str; 4] = [
-    "plant.mass_scale",
-    "plant.inertia_scale",
-    "controller.integral_action",
-    "controller.kind",
-];
-
-/// The grid of scenarios.md, in report order.
-pub fn grid() -> Vec<GridRun> {
-    let mut runs = Vec::new();
-    for integral in [true, false] {
-        for scale in [1.0, 0.7, 1.3] {
-            let delta = ((scale - 1.0) * 100.0f64).round();
-            let params = if delta == 0.0 {
-                "nominal".to_string()
-            } else {
-                format!("δm = δJ = {delta:+} %")
-            };
-            runs.push(GridRun {
-                name: format!(
-                    "circle-scale-{scale:.1}{}",
-                    if integral { "" } else { "-no-integral" }
-                ),
-                label: if integral {
-                    params
-                } else {
-                    format!("{params}, no integral action")
-                },
-                group: Group::Circle,
-                scale,
-                sets: vec![
-                    format!("plant.mass_scale={scale}"),
-                    format!("plant.inertia_scale={scale}"),
-                    format!("controller.integral_action={integral}"),
-                ],
-            });
-        }
-    }
-    for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
-        runs.push(GridRun {
-            name: format!("stretches-{}", kind.name()),
-            label: match kind {
-                ControllerKind::MpcHinf => "MPC + nonlinear H∞".into(),
-                ControllerKind::Backstepping => "integral backstepping".into(),
-            },
-            group: Group::Stretches,
-            scale: 1.0,
-            sets: vec![format!("controller.kind={}", kind.name())],
-        });
-    }
-    runs
-}
 
 fn failure(e: anyhow::Error) -> Failure {
     Failure {
@@ -164,7 +63,7 @@ impl Progress {
 pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
     let started = Instant::now();
     let dir = out.unwrap_or_else(|| Path::new("out").join("paper"));
-    let grid = grid();
+    let grid = grid::grid();
     // The grid itself sets these keys; an override would mislabel its runs and tables.
     for set in sets {
         let key = set.split_once('=').map_or(set.as_str(), |(k, _)| k).trim();
@@ -178,19 +77,32 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
             });
         }
     }
-    // Every scenario is loaded and validated before anything runs.
+    // Every scenario is loaded and validated before anything runs: each group's built-in with
+    // the user's overrides, then edited for its run.
+    let base = |group: Group| -> Result<Scenario, Failure> {
+        let name = group.name();
+        let source = Source {
+            name: format!("{name} (built-in)"),
+            text: builtin::find(name).unwrap_or_default().to_string(),
+        };
+        Ok(load::parse(&source, sets)?)
+    };
+    let (circle, stretches) = (base(Group::Circle)?, base(Group::Stretches)?);
     let scenarios = grid
         .iter()
         .map(|g| {
-            let name = g.group.name();
-            let source = Source {
-                name: format!("{name} (built-in)"),
-                text: builtin::find(name).unwrap_or_default().to_string(),
+            let base = match g.group {
+                Group::Circle => &circle,
+                Group::Stretches => &stretches,
             };
-            let all: Vec<String> = g.sets.iter().chain(sets).cloned().collect();
-            load::parse(&source, &all)
+            let s = grid::configure(base, g);
+            s.build().map_err(|e| Failure {
+                code: 2,
+                message: format!("{}: {e}", g.name),
+            })?;
+            Ok(s)
         })
-        .collect::<Result<Vec<_>, _>>()?;
+        .collect::<Result<Vec<_>, Failure>>()?;
 
     let figure_count = 12;
     let progress = Progress::new(grid.len() + figure_count + 1);
@@ -205,12 +117,14 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         .zip(scenarios)
         .map(|(g, scenario)| {
             let output = run::simulate(&scenario)?;
-            let metrics = metrics::compute(&output.trace, &output.control_times);
+            let metrics = metrics::compute(&output.trace);
+            let control_time = metrics::control_time(&output.control_times);
             output::write_run(
                 &dir.join("runs").join(&g.name),
                 &scenario,
                 &output,
                 &metrics,
+                &control_time,
             )
             .map_err(failure)?;
             tick(format!("{} ({})", g.name, output.termination));
@@ -219,6 +133,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
                 scenario,
                 output,
                 metrics,
+                control_time,
             })
         })
         .collect::<Result<Vec<_>, Failure>>()?;
@@ -283,11 +198,9 @@ fn figures(finished: &[Finished]) -> Vec<(plot::Plot, String)> {
     let mut out = Vec::new();
     let pick =
         |pred: &dyn Fn(&Finished) -> bool| finished.iter().filter(|f| pred(f)).collect::<Vec<_>>();
-    let mut circle =
-        pick(&|f| f.run.group == Group::Circle && f.scenario.controller.integral_action);
-    circle.extend(pick(&|f| {
-        f.run.group == Group::Circle && !f.scenario.controller.integral_action && f.run.scale == 1.0
-    }));
+    let mut circle = pick(&|f| f.run.group == Group::Circle && f.run.integral_action);
+    let nominal_without = grid::circle_name(1.0, false);
+    circle.extend(pick(&|f| f.run.name == nominal_without));
     let stretches = pick(&|f| f.run.group == Group::Stretches);
     let named = |n: &[&str; 6]| FigureNames {
         path: n[0].into(),
@@ -350,7 +263,7 @@ fn figures(finished: &[Finished]) -> Vec<(plot::Plot, String)> {
                 rows: &f.output.trace.rows,
             })
             .collect();
-        let onsets = run::gust_onsets(&runs[0].scenario);
+        let onsets = plot::gust_onsets(&runs[0].scenario);
         let kinds = [
             "path following",
             "position",
@@ -391,15 +304,15 @@ fn print_summary(results: &report::Results, dir: &Path, started: Instant) {
     }
 }
 
-fn print_table(title: &str, names: &[&str], rows: &[(&'static str, report::TableRow)]) {
+fn print_table(title: &str, names: &[&str], rows: &[(&'static str, report::tables::TableRow)]) {
     println!("{title:<18} MPC+H∞   backstepping  reduction   (paper)");
     for ((_, r), n) in rows.iter().zip(names) {
         println!(
             "  {n:<3} {:>14} {:>14} {:>10}  ({})",
-            report::num(r.mpc_hinf),
-            report::num(r.backstepping),
-            report::pct(r.reduction_pct),
-            report::pct(r.paper_reduction_pct)
+            format::num(r.mpc_hinf),
+            format::num(r.backstepping),
+            format::pct(r.reduction_pct),
+            format::pct(r.paper_reduction_pct)
         );
     }
 }

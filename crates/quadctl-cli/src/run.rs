@@ -23,19 +23,6 @@ pub fn default_out(s: &Scenario) -> PathBuf {
     Path::new("out").join(format!("{}-{}", s.name, s.controller.kind.name()))
 }
 
-/// The gust onsets of a scenario [s], sorted, without repeats (the figures mark them).
-pub fn gust_onsets(s: &Scenario) -> Vec<f64> {
-    let mut t: Vec<f64> = s
-        .disturbance
-        .iter()
-        .map(|d| d.start_s.unwrap_or(0.0))
-        .filter(|&t| t > 0.0 && t <= s.duration_s)
-        .collect();
-    t.sort_by(f64::total_cmp);
-    t.dedup();
-    t
-}
-
 fn output_failure(e: anyhow::Error) -> Failure {
     Failure {
         code: 2,
@@ -47,8 +34,9 @@ fn output_failure(e: anyhow::Error) -> Failure {
 pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(), Failure> {
     let dir = out.unwrap_or_else(|| default_out(s));
     let run = simulate(s)?;
-    let m = metrics::compute(&run.trace, &run.control_times);
-    output::write_run(&dir, s, &run, &m).map_err(output_failure)?;
+    let m = metrics::compute(&run.trace);
+    let times = metrics::control_time(&run.control_times);
+    output::write_run(&dir, s, &run, &m, &times).map_err(output_failure)?;
     if plot {
         let label = s.controller.kind.name();
         let figures = plot::run_figures(
@@ -58,13 +46,13 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
                 label,
                 rows: &run.trace.rows,
             }],
-            &gust_onsets(s),
+            &plot::gust_onsets(s),
         );
         for f in &figures {
             plot::render::write(f, &dir).map_err(output_failure)?;
         }
     }
-    let n = crate::report::num;
+    let n = crate::report::format::num;
     let ise = m.ise;
     let iadu = m.iadu;
     println!(

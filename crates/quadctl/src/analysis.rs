@@ -10,6 +10,7 @@
 use crate::model::kinematics::wrap_angle;
 use crate::sim::{Trace, TraceRow};
 use nalgebra::Vector3;
+use std::cmp::Ordering;
 
 /// "Null" steady position error of the paper's circle claim: 5 mm [m] (the paper says "null").
 pub const STEADY_POSITION_M: f64 = 5e-3;
@@ -162,7 +163,9 @@ pub fn distance(trace: &Trace, window: Window) -> Option<Distance> {
     let (max_m, min_m) = rows
         .iter()
         .map(|r| r.position_error().norm())
-        .fold((0.0f64, f64::INFINITY), |(hi, lo), d| (hi.max(d), lo.min(d)));
+        .fold((0.0f64, f64::INFINITY), |(hi, lo), d| {
+            (hi.max(d), lo.min(d))
+        });
     Some(Distance { max_m, min_m })
 }
 
@@ -191,9 +194,14 @@ pub fn overshoot(trace: &Trace, window: Window) -> Vector3<f64> {
 /// its last row is outside the tolerance.
 pub fn settle_time(trace: &Trace, window: Window, signal: Signal, tolerance: f64) -> Option<f64> {
     let rows = window.rows(trace);
-    let outside = rows
-        .iter()
-        .rposition(|r| !(signal.error(r).amax() <= tolerance));
+    // A NaN tolerance admits nothing.
+    let within = |r: &TraceRow| {
+        matches!(
+            signal.error(r).amax().partial_cmp(&tolerance),
+            Some(Ordering::Less | Ordering::Equal)
+        )
+    };
+    let outside = rows.iter().rposition(|r| !within(r));
     match outside {
         None => rows.first().map(|r| r.t),
         Some(i) => rows.get(i + 1).map(|r| r.t),
@@ -295,8 +303,18 @@ mod tests {
         assert_eq!(steps(Window::Last(0.0)), [8]);
         assert_eq!(steps(Window::From(3.0)), [6, 7, 8]);
         // [1, 2): t = 1 and 1.5.
-        assert_eq!(steps(Window::Between { from_s: 1.0, to_s: 2.0 }), [2, 3]);
-        assert!(steps(Window::Between { from_s: 2.0, to_s: 1.0 }).is_empty());
+        assert_eq!(
+            steps(Window::Between {
+                from_s: 1.0,
+                to_s: 2.0
+            }),
+            [2, 3]
+        );
+        assert!(steps(Window::Between {
+            from_s: 2.0,
+            to_s: 1.0
+        })
+        .is_empty());
         assert!(steps(Window::From(10.0)).is_empty());
         assert!(Window::Last(4.0).rows(&Trace::default()).is_empty());
     }
@@ -326,18 +344,35 @@ mod tests {
         assert!(!all.is_null());
         // Yaw against the command wraps: |6.2 − 2π| = 0.0832 rad, not 6.2.
         let c = max_error(&t, Window::Last(1.0), Signal::AttitudeToCommand);
-        assert!((c - (2.0 * std::f64::consts::PI - 6.2)).abs() < 1e-12, "{c}");
+        assert!(
+            (c - (2.0 * std::f64::consts::PI - 6.2)).abs() < 1e-12,
+            "{c}"
+        );
     }
 
     #[test]
     fn distance_is_the_norm_of_the_position_error() {
         let t = trace();
         // t ∈ [0, 1): rows (1, −2) and (−0.5, 0): √5 and 0.5.
-        let d = distance(&t, Window::Between { from_s: 0.0, to_s: 1.0 }).unwrap();
+        let d = distance(
+            &t,
+            Window::Between {
+                from_s: 0.0,
+                to_s: 1.0,
+            },
+        )
+        .unwrap();
         assert!((d.max_m - 5.0f64.sqrt()).abs() < 1e-15);
         assert_eq!(d.min_m, 0.5);
         // t = 1 s: (0.25, 0.3) → 0.3905.
-        let d = distance(&t, Window::Between { from_s: 1.0, to_s: 1.5 }).unwrap();
+        let d = distance(
+            &t,
+            Window::Between {
+                from_s: 1.0,
+                to_s: 1.5,
+            },
+        )
+        .unwrap();
         assert!((d.max_m - (0.25f64.powi(2) + 0.09).sqrt()).abs() < 1e-15);
         assert_eq!(d.max_m, d.min_m);
         assert!(distance(&t, Window::From(9.0)).is_none());
@@ -354,7 +389,13 @@ mod tests {
         let o = overshoot(&t, Window::From(2.0));
         assert_eq!(o.x, 0.004);
         // A signal that never crosses has no overshoot.
-        let o = overshoot(&t, Window::Between { from_s: 2.0, to_s: 3.0 });
+        let o = overshoot(
+            &t,
+            Window::Between {
+                from_s: 2.0,
+                to_s: 3.0,
+            },
+        );
         assert_eq!(o.x, 0.0);
     }
 
@@ -362,16 +403,35 @@ mod tests {
     fn settle_time_is_the_first_row_after_the_last_violation() {
         let t = trace();
         // |x| ≤ 0.05 from t = 2 s on (row 4, 0.02); row 3 (−0.125) is the last outside.
-        assert_eq!(settle_time(&t, Window::All, Signal::Position, 0.05), Some(2.0));
+        assert_eq!(
+            settle_time(&t, Window::All, Signal::Position, 0.05),
+            Some(2.0)
+        );
         // |x| ≤ 0.0035 only from row 7 (0.003) on: t = 3.5 s.
-        assert_eq!(settle_time(&t, Window::All, Signal::Position, 0.0035), Some(3.5));
+        assert_eq!(
+            settle_time(&t, Window::All, Signal::Position, 0.0035),
+            Some(3.5)
+        );
         // Tighter than the last row: never settles.
         assert_eq!(settle_time(&t, Window::All, Signal::Position, 1e-4), None);
         // Within tolerance from the first row of the window: its time.
-        assert_eq!(settle_time(&t, Window::From(2.0), Signal::Position, 0.05), Some(2.0));
+        assert_eq!(
+            settle_time(&t, Window::From(2.0), Signal::Position, 0.05),
+            Some(2.0)
+        );
         // Roll is 0.1 · x: 0.0125 at row 3, 0.002 at row 4.
-        assert_eq!(settle_time(&t, Window::All, Signal::Attitude, 0.005), Some(2.0));
-        assert_eq!(settle_time(&t, Window::From(9.0), Signal::Position, 1.0), None);
+        assert_eq!(
+            settle_time(&t, Window::All, Signal::Attitude, 0.005),
+            Some(2.0)
+        );
+        assert_eq!(
+            settle_time(&t, Window::From(9.0), Signal::Position, 1.0),
+            None
+        );
+        assert_eq!(
+            settle_time(&t, Window::All, Signal::Position, f64::NAN),
+            None
+        );
     }
 
     #[test]

@@ -140,7 +140,10 @@ fn hinf_settles_after_a_0_3_rad_step_in_each_angle() {
         let settle =
             analysis::settle_time(&out.trace, Window::All, Signal::AttitudeToCommand, 1e-3)
                 .unwrap();
-        assert!(settle > 0.1 && settle < 3.0, "axis {axis}: settles at {settle} s");
+        assert!(
+            settle > 0.1 && settle < 3.0,
+            "axis {axis}: settles at {settle} s"
+        );
         // It really moved: the step was not trivially satisfied.
         let last = out.trace.rows.last().unwrap();
         assert!((last.eta[axis] - 0.3).abs() < 1e-3);

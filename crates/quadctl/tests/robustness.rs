@@ -6,6 +6,7 @@ mod common;
 use common::builtin;
 use nalgebra::Vector3;
 use proptest::prelude::*;
+use quadctl::analysis::{self, Window};
 use quadctl::control::backstepping::{
     BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
@@ -13,7 +14,6 @@ use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, Cascade, CommandLimits,
     Esspc, EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionCommand, PositionController,
 };
-use quadctl::analysis::{self, Window};
 use quadctl::metrics;
 use quadctl::model::{Channel, Measurement, VehicleParams};
 use quadctl::path::PathSample;

@@ -4,7 +4,21 @@
 
 pub mod render;
 
+use quadctl::scenario::Scenario;
 use quadctl::sim::TraceRow;
+
+/// The gust onsets of a scenario [s], sorted, without repeats (the figures mark them).
+pub fn gust_onsets(s: &Scenario) -> Vec<f64> {
+    let mut t: Vec<f64> = s
+        .disturbance
+        .iter()
+        .map(|d| d.start_s.unwrap_or(0.0))
+        .filter(|&t| t > 0.0 && t <= s.duration_s)
+        .collect();
+    t.sort_by(f64::total_cmp);
+    t.dedup();
+    t
+}
 
 /// An RGB colour.
 pub type Rgb = (u8, u8, u8);

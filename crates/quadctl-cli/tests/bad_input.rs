@@ -1,0 +1,276 @@
+//! Bad input end to end: every malformed file or `--set` exits 2 with a message naming the
+//! file, the key and the rule.
+
+mod common;
+use common::*;
+
+/// (file text, or None for the built-in circle edited by the assignments; the text the message
+/// must hold).
+fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
+    let base = "name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"circle\"\n";
+    let file = |extra: &str| Some(format!("{base}{extra}"));
+    vec![
+        (
+            file("[plant]\nmass_scale = -1.0\n"),
+            vec![],
+            "plant.mass_scale: must be > 0",
+        ),
+        (
+            file("[vehicle]\nmass_kg = 0.0\n"),
+            vec![],
+            "vehicle.mass_kg: must be > 0",
+        ),
+        (
+            file("[controller.esspc.height]\nhorizon = 0\ncontrol_horizon = 0\n"),
+            vec![],
+            "controller.esspc.height.horizon: must be >= 1",
+        ),
+        (
+            file("[timing]\nposition_step_s = 0.0333\n"),
+            vec![],
+            "timing.position_step_s",
+        ),
+        (
+            file("[controller.hinf]\nw1 = nan\n"),
+            vec![],
+            "controller.hinf.w1: must be a finite number",
+        ),
+        (
+            file("[controller]\nkind = \"pid\"\n"),
+            vec![],
+            "controller.kind: unknown variant `pid`",
+        ),
+        (
+            file("[plant]\nmass = 1.0\n"),
+            vec![],
+            "plant.mass: unknown field `mass`",
+        ),
+        (
+            file("[initial]\neuler_rad = [0.0, 1.6, 0.0]\n"),
+            vec![],
+            "initial.euler_rad[1]: must be in (-pi/2, pi/2)",
+        ),
+        (
+            file("[controller]\ntilt_max_rad = 1.6\n"),
+            vec![],
+            "controller.tilt_max_rad",
+        ),
+        (
+            Some("name = \"x\"\nduration_s = 1.0\n[path\n".into()),
+            vec![],
+            "line 3, column",
+        ),
+        (
+            Some("name = \"x\"\n[path]\nkind = \"circle\"\n".into()),
+            vec![],
+            "duration_s: is required",
+        ),
+        (
+            None,
+            vec!["controller.hinf.w9=1"],
+            "controller.hinf.w9: unknown field",
+        ),
+        (
+            None,
+            vec!["plant.mass_scale=nope"],
+            "plant.mass_scale: invalid type",
+        ),
+        (
+            None,
+            vec!["disturbance[0].start_s=5.0005"],
+            "disturbance[0].start_s",
+        ),
+        (
+            None,
+            vec!["controller.esspc.xy.control_horizon=11"],
+            "controller.esspc.xy.control_horizon: must be <= controller.esspc.xy.horizon",
+        ),
+        (
+            None,
+            vec!["plant.cross_inertia_kg_m2=[0.01, 0.0, 0.0]"],
+            "plant.cross_inertia_kg_m2",
+        ),
+        (None, vec!["plant=[2.0]"], "plant: must be a table, got array"),
+        (None, vec!["timing=[0.002]"], "timing: must be a table"),
+        (None, vec!["controller.kind=3"], "controller.kind: must be one of the words `mpc-hinf` or `backstepping`"),
+        (None, vec!["duration_s=1e308"], "duration_s: 1e308 s is too long"),
+        (None, vec!["path.period_s=1e-300"], "path: the reference (position, velocity, acceleration, yaw) is not finite"),
+        (None, vec!["controller.hinf.wu=1e-200"], "controller.hinf.wu: this tuning overflows"),
+        (Some(String::new()), vec![], "name: is required"),
+        // Every validation rule of the scenario file (`docs/scenario-file.md`), one bad value each.
+        (None, vec!["duration_s=inf"], "duration_s: must be a finite number"),
+        (None, vec!["duration_s=0.0"], "duration_s: must be > 0"),
+        (None, vec!["duration_s=10.0005"], "duration_s: 10.0005 s is not an integer multiple of timing.plant_step_s"),
+        (None, vec!["timing.plant_step_s=0.0"], "timing.plant_step_s: must be > 0"),
+        (None, vec!["timing.attitude_step_s=0.0015"], "timing.attitude_step_s: 0.0015 s is not an integer multiple"),
+        (None, vec!["timing.attitude_step_s=0.002", "timing.position_step_s=0.005"], "timing.position_step_s: 0.005 s is not an integer multiple of timing.attitude_step_s"),
+        (None, vec!["vehicle.inertia_kg_m2=[0.004, 0.004, -0.0084]"], "vehicle.inertia_kg_m2[2]: must be > 0"),
+        (None, vec!["vehicle.inertia_kg_m2=[0.004, 0.004]"], "vehicle.inertia_kg_m2: invalid length 2"),
+        (None, vec!["vehicle.gravity_m_s2=-9.81"], "vehicle.gravity_m_s2: must be > 0"),
+        (None, vec!["plant.inertia_scale=0.0"], "plant.inertia_scale: must be > 0"),
+        (None, vec!["plant.thrust_min_n=20.0"], "plant.thrust_min_n: must be < plant.thrust_max_n"),
+        (None, vec!["plant.torque_max_n_m=[2.0, 0.0, 2.0]"], "plant.torque_max_n_m[1]: must be > 0"),
+        (None, vec!["plant.actuator=rotor"], "plant.actuator: unknown variant `rotor`"),
+        (None, vec!["controller.thrust_min_n=5.0", "controller.thrust_max_n=5.0"], "controller.thrust_min_n: must be < controller.thrust_max_n"),
+        (None, vec!["controller.tilt_max_rad=0.0"], "controller.tilt_max_rad: must be in (0, pi/2)"),
+        (None, vec!["controller.esspc.height.r=0.0"], "controller.esspc.height.r: must be > 0"),
+        (None, vec!["controller.esspc.xy.q=[26, -35, 20, 26, 35, 20]"], "controller.esspc.xy.q[1]: must be >= 0"),
+        (None, vec!["controller.esspc.xy.r=[75.0]"], "controller.esspc.xy.r: invalid length 1"),
+        (None, vec!["controller.esspc.terminal=lqr"], "controller.esspc.terminal: unknown variant `lqr`"),
+        (None, vec!["controller.esspc.reference_thrust=approx"], "controller.esspc.reference_thrust: unknown variant"),
+        (None, vec!["controller.hinf.w2=0.0"], "controller.hinf.w2: must be > 0"),
+        (None, vec!["controller.hinf.w3=-1.0"], "controller.hinf.w3: must be >= 0"),
+        (None, vec!["controller.hinf.wu=-1.5"], "controller.hinf.wu: must be > 0"),
+        (None, vec!["controller.filter.kind=second-order"], "controller.filter.kind: unknown variant"),
+        (None, vec!["controller.filter.omega_rad_s=0.0"], "controller.filter.omega_rad_s: must be > 0"),
+        (None, vec!["controller.backstepping.z=[2.3, 0.0, 2.9]"], "controller.backstepping.z[1]: must be > 0"),
+        (None, vec!["controller.backstepping.psi=[1.0, 1.0, -1.0]"], "controller.backstepping.psi[2]: must be >= 0"),
+        (None, vec!["initial.euler_rad=[-1.6, 0.0, 0.0]"], "initial.euler_rad[0]: must be in (-pi/2, pi/2)"),
+        (None, vec!["initial.velocity_m_s=[0.0, nan, 0.0]"], "initial.velocity_m_s[1]: must be a finite number"),
+        (None, vec!["simulation.log_every=0"], "simulation.log_every: must be >= 1"),
+        (None, vec!["termination.max_position_error_m=0.0"], "termination.max_position_error_m: must be > 0"),
+        (None, vec!["disturbance[0].channel=force_w"], "disturbance[0].channel: unknown variant `force_w`"),
+        (None, vec!["disturbance[0].kind=pulse"], "disturbance[0].end_s: is required"),
+        (None, vec!["disturbance[0].kind=pulse", "disturbance[0].end_s=4.0"], "disturbance[0].end_s: must be > start_s"),
+        (None, vec!["disturbance[0].end_s=9.0"], "disturbance[0].end_s: is not used for a disturbance of kind \"step\""),
+        (None, vec!["disturbance[0].kind=sine", "disturbance[0].amplitude=1.0", "disturbance[0].frequency_hz=1.0"], "disturbance[0].value: is not used"),
+        (None, vec!["disturbance[1].kind=sine", "disturbance[1].value=-1e400"], "disturbance[1]"),
+        (None, vec!["path.period_s=-40.0"], "path.period_s: must be > 0"),
+        (None, vec!["path.start_m=[0.0, 0.0, 0.0]"], "path.start_m: is not used for a path of kind \"circle\""),
+        (None, vec!["path.kind=pieces"], "path.center_m: is not used for a path of kind \"pieces\""),
+        (None, vec!["name=\"\""], "name: must not be empty"),
+        (file("[path]\n"), vec![], "duplicate key"),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\n".into()), vec![], "path.start_m: is required"),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\nstart_m = [0, 0, 1]\n[[path.piece]]\nkind = \"arc\"\nduration_s = 1.0\nsweep_rad = 1.0\n".into()), vec![], "path.piece[0].center_m: is required"),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\nstart_m = [0, 0, 1]\n".into()), vec![], "path.piece: a path of kind \"pieces\" needs at least one"),
+    ]
+}
+
+/// The built-in circle as a TOML document, with `KEY=VALUE` assignments applied (dotted keys,
+/// `[i]` indices; the value parsed as TOML, a bare word as a string) — the test's own editor,
+/// so that every bad value can be written into a bad *file*.
+fn circle_with(assignments: &[&str]) -> String {
+    let text = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../scenarios/circle.toml"
+    ))
+    .unwrap();
+    let mut doc: toml::Value = toml::Value::Table(text.parse().unwrap());
+    for a in assignments {
+        let (key, raw) = a.split_once('=').unwrap();
+        let value = format!("v = {raw}")
+            .parse::<toml::Table>()
+            .ok()
+            .and_then(|mut t| t.remove("v"))
+            .unwrap_or_else(|| toml::Value::String(raw.to_string()));
+        let mut here = &mut doc;
+        let parts: Vec<&str> = key.split('.').collect();
+        for (n, part) in parts.iter().enumerate() {
+            let (name, index) = match part.split_once('[') {
+                Some((name, rest)) => (
+                    name,
+                    Some(rest.trim_end_matches(']').parse::<usize>().unwrap()),
+                ),
+                None => (*part, None),
+            };
+            let last = n + 1 == parts.len();
+            let table = here.as_table_mut().unwrap();
+            if last && index.is_none() {
+                table.insert(name.to_string(), value.clone());
+                break;
+            }
+            here = table
+                .entry(name.to_string())
+                .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            if let Some(i) = index {
+                here = &mut here.as_array_mut().unwrap()[i];
+                if last {
+                    *here = value.clone();
+                }
+            }
+        }
+    }
+    toml::to_string(&doc).unwrap()
+}
+
+#[test]
+fn bad_input_exits_2_with_a_message_naming_file_key_and_rule() {
+    let dir = temp_dir("bad");
+    for (i, (text, sets, want)) in bad_inputs().into_iter().enumerate() {
+        // Every case is a bad file: the text given, or the built-in circle edited.
+        let text = text.unwrap_or_else(|| circle_with(&sets));
+        let file = dir.join(format!("bad{i}.toml"));
+        std::fs::write(&file, &text).unwrap();
+        let o = quadctl(&["validate", file.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "case {i}: {err}");
+        assert!(err.contains(want), "case {i}: want `{want}` in: {err}");
+        assert!(!err.contains("panicked"), "case {i}: {err}");
+        assert!(
+            err.contains(&format!("bad{i}.toml")),
+            "case {i}: the file is named: {err}"
+        );
+        assert!(
+            err.trim_end().lines().count() <= 6,
+            "case {i}: a few lines, not {err}"
+        );
+    }
+}
+
+#[test]
+fn bad_set_values_name_the_key_and_the_set() {
+    for (sets, want) in [
+        (
+            &["controller.hinf.w9=1"][..],
+            "controller.hinf.w9: unknown field",
+        ),
+        (&["plant.mass_scale=nope"], "plant.mass_scale: invalid type"),
+        (&["plant.mass_scale=-1"], "plant.mass_scale: must be > 0"),
+        (&["disturbance[7].value=1"], "out of range"),
+        (&["disturbance.0.start_s=5.0005"], "disturbance[0].start_s"),
+        (&["noequals"], "expected KEY=VALUE"),
+        (&["a.b.c=1"], "a: unknown field"),
+        (&["plant=[2.0]"], "plant: must be a table"),
+        (
+            &["path.kind=3"],
+            "path.kind: must be one of the words `circle` or `pieces`",
+        ),
+    ] {
+        let mut args = vec!["validate", "circle"];
+        for s in sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = quadctl(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{sets:?}: {err}");
+        assert!(err.contains(want), "{sets:?}: want `{want}` in: {err}");
+        if want != "expected KEY=VALUE" && !want.contains("out of range") {
+            assert!(
+                err.contains("(set by --set"),
+                "{sets:?}: the --set is named: {err}"
+            );
+        }
+    }
+}
+
+#[test]
+fn unreadable_and_non_utf8_files_are_refused() {
+    let dir = temp_dir("unreadable");
+    let bin = dir.join("bin.toml");
+    std::fs::write(&bin, [0xff, 0xfe, 0x00]).unwrap();
+    for (arg, want) in [
+        (bin.to_str().unwrap().to_string(), "not valid UTF-8"),
+        (
+            dir.join("missing.toml").to_str().unwrap().to_string(),
+            "cannot read",
+        ),
+        ("no-such-scenario".to_string(), "no built-in scenario"),
+    ] {
+        let o = quadctl(&["run", &arg, "--out", dir.to_str().unwrap()]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains(want), "{}", stderr(&o));
+    }
+    let o = quadctl(&["run"]);
+    assert_eq!(o.status.code(), Some(2), "usage error");
+}

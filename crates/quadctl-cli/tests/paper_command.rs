@@ -1,0 +1,172 @@
+//! `quadctl paper` end to end: its refusals and a short grid with every file of the report.
+
+mod common;
+use common::*;
+use std::path::PathBuf;
+
+#[test]
+fn paper_refuses_to_override_the_keys_its_grid_varies() {
+    for key in [
+        "controller.kind=backstepping",
+        "plant.mass_scale=2.0",
+        "controller.integral_action=false",
+    ] {
+        let o = quadctl(&[
+            "paper",
+            "--out",
+            temp_dir("paper-refuse").to_str().unwrap(),
+            "--set",
+            key,
+        ]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(
+            stderr(&o).contains("is set by the paper grid itself"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
+fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
+    let out = temp_dir("paper");
+    let o = quadctl(&[
+        "paper",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=6.0",
+        "--set",
+        "simulation.log_every=50",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    // Progress goes to stderr as plain lines when it is not a terminal.
+    assert!(stderr(&o).contains("[1/"), "{}", stderr(&o));
+
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let runs = summary["runs"].as_array().unwrap();
+    assert_eq!(runs.len(), 8);
+    for r in runs {
+        let name = r["name"].as_str().unwrap();
+        let dir = out.join("runs").join(name);
+        for f in ["trace.csv", "metrics.json", "timing.json", "scenario.toml"] {
+            assert!(dir.join(f).is_file(), "{name}/{f}");
+        }
+        assert_eq!(
+            r["control_time_us"],
+            json(&dir, "timing.json")["control_time_us"],
+            "{name}: timing"
+        );
+        let m: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("metrics.json")).unwrap())
+                .unwrap();
+        for table in ["ise", "iadu", "final_max_error"] {
+            assert_eq!(r["metrics"][table], m[table], "{name}: {table}");
+        }
+    }
+    // Tables 1 and 2 are the stretches runs' metrics.
+    let metrics = |run: &str| -> serde_json::Value {
+        serde_json::from_str(
+            &std::fs::read_to_string(out.join("runs").join(run).join("metrics.json")).unwrap(),
+        )
+        .unwrap()
+    };
+    let (mpc, bs) = (
+        metrics("stretches-mpc-hinf"),
+        metrics("stretches-backstepping"),
+    );
+    for k in ["x", "y", "z", "phi", "theta", "psi"] {
+        assert_eq!(summary["table1_ise"][k]["mpc_hinf"], mpc["ise"][k]);
+        assert_eq!(summary["table1_ise"][k]["backstepping"], bs["ise"][k]);
+        let (p, b) = (
+            mpc["ise"][k].as_f64().unwrap(),
+            bs["ise"][k].as_f64().unwrap(),
+        );
+        let red = summary["table1_ise"][k]["reduction_pct"].as_f64().unwrap();
+        assert!((red - 100.0 * (b - p) / b).abs() < 1e-9);
+    }
+    for k in ["thrust", "tau_phi", "tau_theta", "tau_psi"] {
+        assert_eq!(summary["table2_iadu"][k]["mpc_hinf"], mpc["iadu"][k]);
+        assert_eq!(summary["table2_iadu"][k]["backstepping"], bs["iadu"][k]);
+    }
+    assert!(
+        summary["table1_ise"]["x"]["paper_mpc_hinf"]
+            .as_f64()
+            .unwrap()
+            == 18.2883
+    );
+    let claims = summary["claims"].as_array().unwrap();
+    assert_eq!(claims.len(), 5);
+    for c in claims {
+        let v = c["verdict"].as_str().unwrap();
+        assert!(!c["claim"].as_str().unwrap().contains("control.md §"));
+        assert!(v == "reproduced" || v == "not reproduced");
+        assert!(!c["evidence"].as_str().unwrap().is_empty());
+    }
+
+    let figures: Vec<PathBuf> = std::fs::read_dir(out.join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    let pngs: Vec<&PathBuf> = figures
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "png"))
+        .collect();
+    let svgs: Vec<&PathBuf> = figures
+        .iter()
+        .filter(|p| p.extension().is_some_and(|e| e == "svg"))
+        .collect();
+    assert_eq!((pngs.len(), svgs.len()), (12, 12));
+    for p in &pngs {
+        assert_png(p);
+    }
+    for s in &svgs {
+        assert_svg(s);
+    }
+    for fig in [
+        "fig03-path",
+        "fig04-position",
+        "fig05-position-error",
+        "fig06-orientation",
+        "fig07-orientation-error",
+        "fig08-path",
+        "fig09-position",
+        "fig10-position-error",
+        "fig11-orientation",
+        "fig12-inputs",
+    ] {
+        assert!(
+            out.join("figures").join(format!("{fig}.png")).is_file(),
+            "{fig}"
+        );
+    }
+
+    let md = std::fs::read_to_string(out.join("report.md")).unwrap();
+    for needle in [
+        "Table 1: ISE",
+        "Table 2: IADU",
+        "The paper's claims",
+        "figures/fig10-position-error.png",
+        "18.2883",
+        "30.05 %",
+    ] {
+        assert!(md.contains(needle), "report.md lacks {needle}");
+    }
+    // Documentation is cited inside the repository, by page and S-number.
+    assert!(md.contains("`docs/control.md` (S23)"));
+    for outside in [
+        "control.md §",
+        "scenarios.md",
+        "interfaces.md",
+        "shared/spec",
+    ] {
+        assert!(!md.contains(outside), "report.md cites {outside}");
+    }
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert_eq!(html.matches("<svg").count(), 12, "every figure inlined");
+    assert!(
+        !html.contains("<img") && !html.contains("src=\"http"),
+        "self-contained"
+    );
+}

@@ -1,0 +1,219 @@
+//! `quadctl run` end to end: the four files of a run, their reproducibility, thinning, diverged
+//! runs and figures; the listing commands.
+
+mod common;
+use common::*;
+
+#[test]
+fn run_writes_trace_metrics_timing_and_scenario() {
+    let out = temp_dir("run");
+    let o = quadctl(&[
+        "run",
+        "circle",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=2.0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_trace(&out);
+    assert!(
+        header.join(",").starts_with(COLUMNS),
+        "{}",
+        header.join(",")
+    );
+    assert_eq!(rows.len(), 2001, "rows k = 0 … N");
+    assert_eq!(rows[0][0], 0.0);
+    assert_eq!(rows[2000][0], 2.0);
+    assert_eq!(rows[0][1..4], [0.0, 0.5, 0.5]);
+
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["scenario"], "circle");
+    assert_eq!(metrics["controller"], "mpc-hinf");
+    assert_eq!(metrics["termination"]["kind"], "completed");
+    assert_eq!(metrics["duration_s"], 2.0);
+    for table in ["ise", "iae", "rmse", "final_max_error"] {
+        for k in ["x", "y", "z", "phi", "theta", "psi"] {
+            assert!(metrics[table][k].is_number(), "{table}.{k}");
+        }
+    }
+    for k in ["thrust", "tau_phi", "tau_theta", "tau_psi"] {
+        assert!(metrics["iadu"][k].is_number());
+    }
+    for k in [
+        "actuator_saturation_fraction",
+        "thrust_limit_fraction",
+        "tilt_limit_fraction",
+    ] {
+        assert!(metrics[k].is_number());
+    }
+    // Wall-clock times are in timing.json, not in metrics.json.
+    assert!(metrics.get("control_time_us").is_none());
+    let timing = json(&out, "timing.json");
+    assert_eq!(timing["scenario"], "circle");
+    assert_eq!(timing["controller"], "mpc-hinf");
+    for part in ["position", "attitude"] {
+        let t = &timing["control_time_us"][part];
+        let (median, p99) = (t["median"].as_f64().unwrap(), t["p99"].as_f64().unwrap());
+        assert!(median > 0.0 && p99 >= median, "{part}: {t}");
+    }
+    // 2 s: 40 position updates (Δt = 0.05 s), every 8th of 2000 attitude updates.
+    assert_eq!(timing["timed_updates"]["position"], 40);
+    assert_eq!(timing["timed_updates"]["attitude"], 250);
+
+    // scenario.toml repeats the run exactly.
+    let again = temp_dir("again");
+    let o = quadctl(&[
+        "run",
+        out.join("scenario.toml").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(out.join("trace.csv")).unwrap(),
+        std::fs::read(again.join("trace.csv")).unwrap()
+    );
+    let resolved = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    assert!(resolved.contains("duration_s = 2.0") && resolved.contains("[controller.esspc.xy]"));
+}
+
+#[test]
+fn a_rerun_gives_byte_identical_trace_and_metrics() {
+    let (a, b) = (temp_dir("rerun-a"), temp_dir("rerun-b"));
+    for dir in [&a, &b] {
+        let o = quadctl(&[
+            "run",
+            "stretches",
+            "--controller",
+            "backstepping",
+            "--out",
+            dir.to_str().unwrap(),
+            "--set",
+            "duration_s=6.0",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    for f in ["trace.csv", "metrics.json", "scenario.toml"] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(!x.is_empty() && x == y, "{f} differs between two runs");
+    }
+    // Both have their own timing.json (whose numbers may differ).
+    for dir in [&a, &b] {
+        assert!(json(dir, "timing.json")["control_time_us"]["position"]["p99"].is_number());
+    }
+}
+
+#[test]
+fn log_every_thins_the_trace_but_keeps_the_last_row() {
+    let out = temp_dir("thin");
+    let o = quadctl(&[
+        "run",
+        "circle",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=1.0",
+        "--set",
+        "simulation.log_every=300",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (_, rows) = read_trace(&out);
+    let t: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    assert_eq!(t, vec![0.0, 0.3, 0.6, 0.9, 1.0]);
+}
+
+#[test]
+fn diverged_runs_exit_1_name_their_reason_and_still_write_their_files() {
+    let cases: [(&[&str], &str); 3] = [
+        // A 1 N thrust cannot hold a 0.74 kg vehicle: it falls away from the path.
+        (
+            &[
+                "plant.thrust_max_n=1.0",
+                "termination.max_position_error_m=3.0",
+            ],
+            "position",
+        ),
+        // A tilt limit near π/2 and a far start: the vehicle tips over.
+        (
+            &[
+                "controller.tilt_max_rad=1.55",
+                "initial.position_m=[30.0, 0.0, 3.0]",
+                "termination.max_position_error_m=1000.0",
+            ],
+            "tilt",
+        ),
+        // An overflowing torque gust: the state becomes infinite.
+        (&["disturbance[1].value=1e308"], "non_finite"),
+    ];
+    for (sets, reason) in cases {
+        let out = temp_dir(reason);
+        let mut args = vec!["run", "circle", "--out", out.to_str().unwrap()];
+        for s in sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = quadctl(&args);
+        assert_eq!(o.status.code(), Some(1), "{reason}: {}", stderr(&o));
+        assert!(
+            stderr(&o).contains(&format!("diverged ({reason})")),
+            "{}",
+            stderr(&o)
+        );
+        assert!(!stderr(&o).contains("panicked"));
+        let metrics: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap())
+                .unwrap();
+        assert_eq!(metrics["termination"]["kind"], "diverged");
+        assert_eq!(metrics["termination"]["reason"], reason);
+        let t = metrics["termination"]["t_s"].as_f64().unwrap();
+        let mut r = csv::Reader::from_path(out.join("trace.csv")).unwrap();
+        let last = r.records().last().unwrap().unwrap();
+        assert_eq!(
+            last[0].parse::<f64>().unwrap(),
+            t,
+            "{reason}: the trace ends at the divergence"
+        );
+    }
+}
+
+#[test]
+fn run_plot_draws_the_six_figures_of_a_run() {
+    let out = temp_dir("plot");
+    let o = quadctl(&[
+        "run",
+        "stretches",
+        "--plot",
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "duration_s=2.0",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    for name in [
+        "path",
+        "position",
+        "position-error",
+        "orientation",
+        "orientation-error",
+        "inputs",
+    ] {
+        assert_png(&out.join(format!("{name}.png")));
+        assert_svg(&out.join(format!("{name}.svg")));
+    }
+}
+
+#[test]
+fn scenarios_and_show_list_and_print_the_built_ins() {
+    let o = quadctl(&["scenarios"]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.contains("circle") && text.contains("stretches"));
+    let o = quadctl(&["show", "stretches"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("[[path.piece]]"));
+    assert_eq!(quadctl(&["show", "nope"]).status.code(), Some(2));
+}

@@ -100,7 +100,6 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
     assert_eq!(claims.len(), 5);
     for c in claims {
         let v = c["verdict"].as_str().unwrap();
-        assert!(!c["claim"].as_str().unwrap().contains("control.md §"));
         assert!(v == "reproduced" || v == "not reproduced");
         assert!(!c["evidence"].as_str().unwrap().is_empty());
     }
@@ -153,15 +152,18 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
     }
-    // Documentation is cited inside the repository, by page and S-number.
+    // Documentation is cited inside the repository: every Markdown page the report names is a
+    // page of the project's `docs/`, cited with an S-number where it is an equation.
     assert!(md.contains("`docs/control.md` (S23)"));
-    for outside in [
-        "control.md §",
-        "scenarios.md",
-        "interfaces.md",
-        "shared/spec",
-    ] {
-        assert!(!md.contains(outside), "report.md cites {outside}");
+    for (i, _) in md.match_indices(".md") {
+        let start = md[..i]
+            .rfind(|c: char| !(c.is_ascii_alphanumeric() || "/-_.".contains(c)))
+            .map_or(0, |j| j + 1);
+        let page = &md[start..i + 3];
+        assert!(
+            page.starts_with("docs/") && page.len() > "docs/.md".len(),
+            "report.md cites `{page}`, not a page of docs/"
+        );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert_eq!(html.matches("<svg").count(), 12, "every figure inlined");

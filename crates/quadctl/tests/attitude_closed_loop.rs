@@ -168,7 +168,7 @@ fn hinf_with_integral_action_removes_a_persistent_torque_error() {
 
 #[test]
 fn hinf_without_integral_action_keeps_the_predicted_steady_error() {
-    // control.md §4: ωu² d / a = 2.25 · 1 / 30 = 0.075 rad for a 1 N·m roll torque.
+    // (S21)–(S22) in `docs/control.md`: ωu² d / a = 2.25 · 1 / 30 = 0.075 rad for a 1 N·m roll torque.
     let out = fly(Case {
         torque_body: Some((Channel::TorqueX, 1.0)),
         integral_action: false,

@@ -25,6 +25,7 @@
 
 #![deny(missing_docs)]
 
+pub mod analysis;
 pub mod control;
 pub mod docs;
 // Not yet `missing_docs`-clean: the fields of the `Rule` and `ControlError` variants (being

@@ -31,15 +31,6 @@ const THIS_FILE: &str = "crates/quadctl/tests/references.rs";
 /// Names of files that programs write (named in code and docs as outputs, not repository files).
 const GENERATED: &[&str] = &["report.md"];
 
-/// Lines owned by a colleague who is rewriting them right now (the `paper` report's citations);
-/// a failure on a line of `file` that contains `fragment` is not reported. Remove an entry once
-/// its line is fixed.
-const PENDING: &[(&str, &str)] = &[
-    ("crates/quadctl-cli/src/paper.rs", "scenarios.md"),
-    ("crates/quadctl-cli/src/report/mod.rs", "scenarios.md"),
-    ("crates/quadctl-cli/src/report/mod.rs", "control.md §5"),
-];
-
 /// One text file of the repository: its path relative to the root, and its text.
 struct SourceFile {
     path: PathBuf,
@@ -169,12 +160,6 @@ fn s_definitions(text: &str) -> Vec<(usize, u32)> {
         .collect()
 }
 
-fn is_pending(file: &Path, line: &str) -> bool {
-    PENDING
-        .iter()
-        .any(|(f, fragment)| file == Path::new(f) && line.contains(fragment))
-}
-
 /// Every broken reference in `files`, one message each (`file:line: what`).
 fn check(files: &[SourceFile], exists: &dyn Fn(&Path) -> bool) -> Vec<String> {
     let mut failures = Vec::new();
@@ -198,10 +183,8 @@ fn check(files: &[SourceFile], exists: &dyn Fn(&Path) -> bool) -> Vec<String> {
         }
     }
     for f in files {
-        let lines: Vec<&str> = f.text.lines().collect();
-        let line_text = |n: usize| lines.get(n - 1).copied().unwrap_or("");
         for (line, reference) in md_references(&f.text) {
-            if !resolves(&f.path, &reference, exists) && !is_pending(&f.path, line_text(line)) {
+            if !resolves(&f.path, &reference, exists) {
                 failures.push(format!(
                     "{}:{line}: `{reference}` is not a file of the repository",
                     f.path.display()
@@ -209,7 +192,7 @@ fn check(files: &[SourceFile], exists: &dyn Fn(&Path) -> bool) -> Vec<String> {
             }
         }
         for (line, n) in s_citations(&f.text) {
-            if !defined.contains_key(&n) && !is_pending(&f.path, line_text(line)) {
+            if !defined.contains_key(&n) {
                 failures.push(format!(
                     "{}:{line}: (S{n}) is cited but docs/ does not define it",
                     f.path.display()
@@ -422,22 +405,4 @@ fn check_reports_missing_files_undefined_and_duplicate_labels() {
         ("README.md", "(S1) docs/model.md"),
     ]);
     assert!(check(&clean, &exists_in(&repo)).is_empty());
-}
-
-#[test]
-fn pending_lines_are_skipped_only_in_their_own_file() {
-    let files = synthetic(&[
-        ("docs/model.md", "**(S1)** R\n"),
-        (
-            "crates/quadctl-cli/src/paper.rs",
-            "//! the grid of scenarios.md\n",
-        ),
-        (
-            "crates/quadctl-cli/src/run.rs",
-            "//! the grid of scenarios.md\n",
-        ),
-    ]);
-    let failures = check(&files, &exists_in(&["docs/model.md"]));
-    assert_eq!(failures.len(), 1, "{failures:#?}");
-    assert!(failures[0].starts_with("crates/quadctl-cli/src/run.rs:1"));
 }

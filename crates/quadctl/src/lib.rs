@@ -28,6 +28,7 @@ pub mod integrate;
 pub mod metrics;
 pub mod model;
 pub mod path;
+pub mod qp;
 pub mod scenario;
 pub mod sim;
 

@@ -22,6 +22,7 @@
 use super::dare::{solve_dare, DareError};
 use super::prediction::prediction_matrices;
 use crate::error::{check, ConfigError, ControlError, Rule};
+use crate::qp::QpProblem;
 use nalgebra::{Cholesky, DMatrix, DVector};
 
 /// `controller.esspc.terminal`: the terminal weight P of (S16).
@@ -170,6 +171,38 @@ impl AxisMpc {
             work: DMatrix::zeros(nu, nu),
             rhs: DMatrix::zeros(nu, 2),
         })
+    }
+
+    /// Nu, the number of free moves.
+    pub fn control_horizon(&self) -> usize {
+        self.h0.nrows()
+    }
+
+    /// Writes this axis's part of the condensed QP (S30) into `problem`: the block
+    /// β² H₀ + r I of H at rows and columns `offset…offset + Nu`, and β L₀ x into f there. This
+    /// is (S30)'s H = 2 (GᵀQ̄G + R̄) and f = 2 GᵀQ̄F x halved, which changes no minimiser: with no
+    /// active row the QP gives exactly the moves of [`Self::first_moves`].
+    pub fn fill_qp(&self, beta: f64, x: &[f64], problem: &mut QpProblem, offset: usize) {
+        let n = self.states();
+        let nu = self.h0.nrows();
+        let beta2 = beta * beta;
+        for j in 0..nu {
+            for i in j..nu {
+                let mut v = beta2 * self.h0[(i, j)];
+                if i == j {
+                    v += self.r;
+                }
+                problem.set_hessian(offset + i, offset + j, v);
+            }
+        }
+        let f = problem.linear_mut();
+        for i in 0..nu {
+            let mut acc = 0.0;
+            for c in 0..n {
+                acc += self.l0[(i, c)] * x[c];
+            }
+            f[offset + i] = beta * acc;
+        }
     }
 
     /// Number of states n (3 with integral action, 2 without).

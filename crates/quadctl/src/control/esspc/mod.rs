@@ -16,10 +16,16 @@
 //! into two 3-state axes; with equal tunings (the default) both axes share one factorisation.
 
 pub mod axis;
+pub mod constrained;
 pub mod dare;
 pub mod prediction;
 
 pub use axis::{AxisDesign, AxisMpc, Terminal};
+pub use constrained::{
+    ConstraintSettings, Constraints, QpCommand, QpLoopStats, QpSolverKind, QpStats,
+};
+
+use constrained::Constrained;
 
 use super::integrator::Integrator;
 use super::inversion::position_command;
@@ -113,6 +119,10 @@ pub struct Esspc {
     y_axis: Option<AxisMpc>,
     /// [σx, σy, σz] [m·s], integrated at Δt.
     sigma: Integrator,
+    /// Δt [s].
+    step: f64,
+    /// The QPs of `constraints = "qp"` (S30–S32); `None`: (S17) + the (S19) clamp.
+    constrained: Option<Box<Constrained>>,
 }
 
 impl Esspc {
@@ -174,7 +184,58 @@ impl Esspc {
             x_axis,
             y_axis,
             sigma: Integrator::new("timing.position_step_s", step, integral_action, anti_windup)?,
+            step,
+            constrained: None,
         })
+    }
+
+    /// The same controller with the constraint settings of (S30–S32): with
+    /// `constraints = "qp"` each loop's moves are the minimisers of its condensed QP under the
+    /// limits of (S31), solved by `qp_solver`; with `"none"` the controller is unchanged.
+    ///
+    /// With `qp`, the `thrust_limited` / `tilt_limited` flags of a command (and so the
+    /// anti-windup) also report a thrust row / tilt-polygon row of the first move that is
+    /// active in the QP solution.
+    ///
+    /// # Errors
+    /// A setting that [`ConstraintSettings::validate`] refuses.
+    pub fn with_constraints(mut self, settings: &ConstraintSettings) -> Result<Self, ConfigError> {
+        settings.validate()?;
+        self.constrained = match settings.constraints {
+            Constraints::None => None,
+            Constraints::Qp => Some(Box::new(Constrained::new(
+                settings,
+                self.step,
+                self.height.control_horizon(),
+                self.x_axis.control_horizon(),
+            )?)),
+        };
+        Ok(self)
+    }
+
+    /// The constraint settings in force (`None` for `constraints = "none"`).
+    pub fn constraint_settings(&self) -> Option<&ConstraintSettings> {
+        self.constrained.as_ref().map(|c| c.settings())
+    }
+
+    /// Warm-starts each QP from the previous sample's active set, shifted one move (`true`, the
+    /// default of (S32)), or starts it cold (`false`; for study: the solution is the same, the
+    /// iterations are not). No effect without `qp`.
+    pub fn set_qp_warm_start(&mut self, on: bool) {
+        if let Some(c) = &mut self.constrained {
+            c.set_warm_start(on);
+        }
+    }
+
+    /// The QP statistics of both loops since the last reset (`None` without `qp`).
+    pub fn qp_stats(&self) -> Option<QpStats> {
+        self.constrained.as_ref().map(|c| c.stats())
+    }
+
+    /// What the QPs of the last update commanded, before the (S19) guard (`None` without `qp`
+    /// or before the first update).
+    pub fn last_qp_command(&self) -> Option<QpCommand> {
+        self.constrained.as_ref().and_then(|c| c.last())
     }
 
     /// The height axis.
@@ -218,6 +279,9 @@ impl Esspc {
 impl PositionController for Esspc {
     fn reset(&mut self) {
         self.sigma.reset();
+        if let Some(c) = &mut self.constrained {
+            c.reset();
+        }
     }
 
     fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
@@ -230,19 +294,40 @@ impl PositionController for Esspc {
 
         // 1. Height: B_z = Δt cθcφ / m e2 → β = cθcφ of the measured attitude.
         let cos_tilt = m.eta[0].cos() * m.eta[1].cos();
-        let [u_z] = self
-            .height
-            .first_moves(cos_tilt, [&[e.z, e_dot.z, s.z][..n]], NAME)?;
-        let (thrust, thrust_limited) = self.limits.clamp_thrust(refs.thrust + u_z);
+        let x_z = &[e.z, e_dot.z, s.z][..n];
+        let (u_z, thrust_at_qp_limit) = match &mut self.constrained {
+            None => (self.height.first_moves(cos_tilt, [x_z], NAME)?[0], false),
+            Some(c) => {
+                c.height_move(&self.height, cos_tilt, x_z, refs.thrust, &self.limits, NAME)?
+            }
+        };
+        let (thrust, clamped) = self.limits.clamp_thrust(refs.thrust + u_z);
+        let thrust_limited = clamped || thrust_at_qp_limit;
 
         // 2. x–y: B_xy = Δt U1/m [e2 e5] → β = U1 / (m g), with the clamped U1.
         let beta = thrust / self.vehicle.hover_thrust();
-        let [u_x, u_y] =
-            self.xy_moves(beta, &[e.x, e_dot.x, s.x][..n], &[e.y, e_dot.y, s.y][..n])?;
+        let (sx, sy) = (&[e.x, e_dot.x, s.x][..n], &[e.y, e_dot.y, s.y][..n]);
+        let u_ref = Vector2::new(refs.ux, refs.uy);
+        let ([u_x, u_y], tilt_at_qp_limit) = match &mut self.constrained {
+            None => (self.xy_moves(beta, sx, sy)?, false),
+            Some(c) => {
+                let y_axis = self.y_axis.as_ref().unwrap_or(&self.x_axis);
+                c.xy_moves(
+                    &self.x_axis,
+                    y_axis,
+                    beta,
+                    sx,
+                    sy,
+                    u_ref,
+                    &self.limits,
+                    NAME,
+                )?
+            }
+        };
         let u_bar = Vector2::new(refs.ux + u_x, refs.uy + u_y);
 
         // 3–4. Tilt limit, inversion with the measured ψ; ψc from the path.
-        let command = position_command(
+        let mut command = position_command(
             NAME,
             thrust,
             thrust_limited,
@@ -251,6 +336,14 @@ impl PositionController for Esspc {
             r.yaw,
             self.limits.tilt_max,
         )?;
+        if let Some(c) = &mut self.constrained {
+            command.tilt_limited |= tilt_at_qp_limit;
+            let qp = QpCommand {
+                thrust: refs.thrust + u_z,
+                u_bar,
+            };
+            c.record(qp, thrust, self.limits.tilt_max);
+        }
         // σ after the control of this sample (S13); anti-windup freezes σz at the thrust limit
         // and σx, σy at the tilt limit (control.md §2).
         self.sigma.advance(&e, command.limited_axes());

@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use quadctl::control::backstepping::{
     BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
+use quadctl::control::esspc::{ConstraintSettings, Constraints};
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, CommandLimits, Esspc,
     EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionController,
@@ -65,6 +66,29 @@ fn controller_steps_allocate_nothing() {
     let mut tuning = EsspcTuning::default();
     tuning.xy.q[3] = 30.0;
     let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, true, false).unwrap();
+    // The constrained E-SSPC (S30–S32) with every kind of row, on limits tight enough that rows
+    // are active at this measurement: the QP path allocates nothing either.
+    let tight = CommandLimits {
+        thrust_min: 0.0,
+        thrust_max: 7.3,
+        tilt_max: 0.02,
+    };
+    let qp = ConstraintSettings {
+        constraints: Constraints::Qp,
+        thrust_rate_max_n_s: Some(5.0),
+        tilt_rate_max_s: Some(0.2),
+        ..ConstraintSettings::default()
+    };
+    let mut esspc_qp = Esspc::new(&v, &EsspcTuning::default(), &tight, 0.05, true, false)
+        .unwrap()
+        .with_constraints(&qp)
+        .unwrap();
+    let mut esspc_qp_split = Esspc::new(&v, &tuning, &tight, 0.05, true, false)
+        .unwrap()
+        .with_constraints(&qp)
+        .unwrap();
+    let _ = esspc_qp.update(&m, &r);
+    let _ = esspc_qp_split.update(&m, &r);
     let mut hinf = HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, true).unwrap();
     let gains = BacksteppingGains::default();
     let mut bs_pos = BacksteppingPosition::new(&v, &gains, &limits, 0.05, true, true).unwrap();
@@ -80,6 +104,8 @@ fn controller_steps_allocate_nothing() {
         for _ in 0..100 {
             esspc.update(&m, &r).unwrap();
             esspc_split.update(&m, &r).unwrap();
+            esspc_qp.update(&m, &r).unwrap();
+            esspc_qp_split.update(&m, &r).unwrap();
             hinf.update(&input).unwrap();
             bs_pos.update(&m, &r).unwrap();
             bs_att.update(&input).unwrap();
@@ -92,6 +118,12 @@ fn controller_steps_allocate_nothing() {
     });
     assert!(out.is_ok());
     assert_eq!(n, 0, "{n} allocations in 100 control steps");
+    // The premise of the QP part: rows were active.
+    let stats = esspc_qp.qp_stats().unwrap();
+    assert!(
+        stats.height.active_fraction > 0.5 && stats.xy.active_fraction > 0.5,
+        "{stats:?}"
+    );
 }
 
 #[test]

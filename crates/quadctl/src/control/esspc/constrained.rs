@@ -145,6 +145,8 @@ pub struct QpLoopStats {
     pub iterations_p99: usize,
     /// Most iterations at one sample.
     pub iterations_max: usize,
+    /// Mean iterations per sample.
+    pub iterations_mean: f64,
     /// Share of samples whose solution has at least one active row.
     pub active_fraction: f64,
     /// Samples whose full set was empty (rate rows dropped and re-solved).
@@ -200,6 +202,7 @@ struct Tally {
     /// counts[i]: samples that took i iterations (the last bin collects the rest).
     counts: Vec<u64>,
     samples: u64,
+    total: u64,
     active: u64,
     infeasible: u64,
     limit: u64,
@@ -211,6 +214,7 @@ impl Tally {
         Self {
             counts: vec![0; bins],
             samples: 0,
+            total: 0,
             active: 0,
             infeasible: 0,
             limit: 0,
@@ -233,6 +237,7 @@ impl Tally {
         let bin = iterations.min(self.counts.len() - 1);
         self.counts[bin] += 1;
         self.samples += 1;
+        self.total += iterations as u64;
         self.active += u64::from(active);
         self.max = self.max.max(iterations);
     }
@@ -259,6 +264,11 @@ impl Tally {
             iterations_median: self.percentile(0.5),
             iterations_p99: self.percentile(0.99),
             iterations_max: self.max,
+            iterations_mean: if self.samples == 0 {
+                0.0
+            } else {
+                self.total as f64 / self.samples as f64
+            },
             active_fraction: if self.samples == 0 {
                 0.0
             } else {
@@ -616,6 +626,10 @@ impl Constrained {
         self.xy.warm.clear();
     }
 
+    pub(crate) fn set_previous(&mut self, thrust: f64, u_bar: Vector2<f64>) {
+        self.previous = Some((thrust, u_bar));
+    }
+
     pub(crate) fn last(&self) -> Option<QpCommand> {
         self.last
     }
@@ -660,6 +674,7 @@ mod tests {
             (2, 9, 9)
         );
         assert!((s.active_fraction - 0.6).abs() < 1e-15);
+        assert!((s.iterations_mean - 17.0 / 5.0).abs() < 1e-15);
         t.record(40, false);
         assert_eq!(t.stats().iterations_max, 40);
         assert_eq!(

@@ -227,6 +227,15 @@ impl Esspc {
         }
     }
 
+    /// Sets the commands taken as sent at the previous sample — U1 [N] and ū — for the rate rows
+    /// of (S31) (for tests, and for a controller taking over from another one). No effect
+    /// without `qp`; a reset forgets them.
+    pub fn set_previous_commands(&mut self, thrust: f64, u_bar: Vector2<f64>) {
+        if let Some(c) = &mut self.constrained {
+            c.set_previous(thrust, u_bar);
+        }
+    }
+
     /// The QP statistics of both loops since the last reset (`None` without `qp`).
     pub fn qp_stats(&self) -> Option<QpStats> {
         self.constrained.as_ref().map(|c| c.stats())

@@ -1,0 +1,320 @@
+//! The constrained E-SSPC (S30–S32) in closed loop. Each test flies one controller and feeds
+//! the very same measurement to a twin (the unconstrained controller, the clarabel-solved one,
+//! the cold-started one): the position integrals σ depend on the errors only, so without rate
+//! limits and anti-windup the twin solves the same QP at every sample and the commands can be
+//! compared sample by sample.
+
+mod common;
+
+use quadctl::control::esspc::{ConstraintSettings, Constraints, QpSolverKind};
+use quadctl::control::{
+    AttitudeFilter, Cascade, CommandLimits, Esspc, HinfAttitude, PositionCommand,
+    PositionController,
+};
+use quadctl::error::ControlError;
+use quadctl::model::Measurement;
+use quadctl::path::PathSample;
+use quadctl::scenario::Scenario;
+use quadctl::sim::{Simulation, Termination};
+use std::sync::{Arc, Mutex};
+
+/// What a pair of controllers did over a run.
+#[derive(Default)]
+struct Log {
+    updates: usize,
+    /// Largest |U1 − U1'| [N] and |ηc − ηc'| [rad] between flown and twin.
+    thrust_diff: f64,
+    attitude_diff: f64,
+    /// Largest |ũ − ũ'| of the QP first moves, relative to max(1, |·|).
+    qp_diff: f64,
+    /// Largest excess of the QP thrust over its limits [N] and of ‖ū‖ over sin(tilt_max).
+    thrust_excess: f64,
+    tilt_excess: f64,
+    flown: Option<Esspc>,
+    twin: Option<Esspc>,
+}
+
+/// Flies `flown`, runs `twin` on the same inputs, logs the differences.
+struct Pair {
+    flown: Esspc,
+    twin: Esspc,
+    limits: CommandLimits,
+    log: Arc<Mutex<Log>>,
+}
+
+impl PositionController for Pair {
+    fn reset(&mut self) {
+        self.flown.reset();
+        self.twin.reset();
+    }
+
+    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+        let a = self.flown.update(m, r)?;
+        let b = self.twin.update(m, r)?;
+        let mut log = self.log.lock().unwrap();
+        log.updates += 1;
+        log.thrust_diff = log.thrust_diff.max((a.thrust - b.thrust).abs());
+        log.attitude_diff = log.attitude_diff.max((a.attitude - b.attitude).amax());
+        if let (Some(p), Some(q)) = (self.flown.last_qp_command(), self.twin.last_qp_command()) {
+            let rel = |x: f64, y: f64| (x - y).abs() / x.abs().max(y.abs()).max(1.0);
+            let d = rel(p.thrust, q.thrust)
+                .max(rel(p.u_bar.x, q.u_bar.x))
+                .max(rel(p.u_bar.y, q.u_bar.y));
+            log.qp_diff = log.qp_diff.max(d);
+        }
+        if let Some(p) = self.flown.last_qp_command() {
+            let l = &self.limits;
+            let excess = (p.thrust - l.thrust_max).max(l.thrust_min - p.thrust);
+            log.thrust_excess = log.thrust_excess.max(excess);
+            log.tilt_excess = log.tilt_excess.max(p.u_bar.norm() - l.tilt_max.sin());
+        }
+        log.flown = Some(self.flown.clone());
+        log.twin = Some(self.twin.clone());
+        Ok(a)
+    }
+}
+
+fn esspc(s: &Scenario, constraints: Option<&ConstraintSettings>) -> Esspc {
+    let c = &s.controller;
+    let e = Esspc::new(
+        &s.vehicle.params().unwrap(),
+        &c.esspc,
+        &c.limits().unwrap(),
+        s.timing.position_step_s,
+        c.integral_action,
+        c.anti_windup,
+    )
+    .unwrap();
+    match constraints {
+        Some(k) => e.with_constraints(k).unwrap(),
+        None => e,
+    }
+}
+
+/// The scenario's simulation with `flown` and `twin` as the position controller pair.
+fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
+    let mut sim: Simulation = s.build().unwrap();
+    let log = Arc::new(Mutex::new(Log::default()));
+    let vehicle = s.vehicle.params().unwrap();
+    let h_att = s.timing.attitude_step_s;
+    let c = &s.controller;
+    let attitude =
+        HinfAttitude::new(&vehicle, &c.hinf, h_att, c.integral_action, c.anti_windup).unwrap();
+    let filter = AttitudeFilter::new(c.filter.kind(), h_att).unwrap();
+    let pair = Pair {
+        flown,
+        twin,
+        limits: c.limits().unwrap(),
+        log: Arc::clone(&log),
+    };
+    sim.controller = Cascade::new(Box::new(pair), filter, Box::new(attitude));
+    sim.measure_control_time = false;
+    let out = sim.run();
+    assert_eq!(out.termination, Termination::Completed);
+    let log = std::mem::take(&mut *log.lock().unwrap());
+    log
+}
+
+fn qp(solver: QpSolverKind) -> ConstraintSettings {
+    ConstraintSettings {
+        constraints: Constraints::Qp,
+        qp_solver: solver,
+        ..ConstraintSettings::default()
+    }
+}
+
+/// A vehicle that meets its limits (after the `saturation` scenario of constrained.md §4): mass
+/// +30 % (hover 9.44 N), thrust ≤ 13 N, tilt ≤ 0.35 rad, a 2 m / 1.5 m step at 2 s and back at
+/// 12 s, half gusts; `duration` seconds.
+fn saturating(duration: f64) -> Scenario {
+    let text = format!(
+        r#"
+name = "saturating"
+duration_s = {duration}
+[initial]
+position_m = [0.0, 0.0, 1.0]
+[plant]
+mass_scale = 1.3
+thrust_max_n = 13.0
+[controller]
+kind = "mpc-hinf"
+thrust_max_n = 13.0
+tilt_max_rad = 0.35
+[path]
+kind = "pieces"
+start_m = [0.0, 0.0, 1.0]
+[[path.piece]]
+kind = "hold"
+duration_s = 2.0
+[[path.piece]]
+kind = "step"
+duration_s = 10.0
+to_m = [2.0, 0.0, 2.5]
+[[path.piece]]
+kind = "step"
+duration_s = 18.0
+to_m = [0.0, 0.0, 1.0]
+[[disturbance]]
+channel = "force_x"
+kind = "step"
+value = 0.5
+start_s = 5.0
+[[disturbance]]
+channel = "torque_x"
+kind = "step"
+value = 0.5
+start_s = 10.0
+"#
+    );
+    toml::from_str(&text).unwrap()
+}
+
+#[test]
+fn qp_commands_equal_the_unconstrained_ones_where_no_limit_acts() {
+    // The circle started on its path at rest: neither the thrust nor the tilt limit is reached.
+    let mut s = common::builtin("circle");
+    s.initial.position_m = [0.5, 0.0, 1.0];
+    s.initial.euler_rad = [0.0, 0.0, 0.0];
+    let settings = qp(QpSolverKind::ActiveSet);
+    let log = run_pair(&s, esspc(&s, Some(&settings)), esspc(&s, None));
+    assert!(log.updates > 700, "{} updates", log.updates);
+    assert!(
+        log.thrust_diff <= 1e-12 && log.attitude_diff <= 1e-12,
+        "thrust differs by {:e} N, attitude by {:e} rad",
+        log.thrust_diff,
+        log.attitude_diff
+    );
+    let stats = log.flown.unwrap().qp_stats().unwrap();
+    // The premise: no row was ever active (else this test would prove nothing).
+    assert_eq!(stats.height.active_fraction, 0.0, "{stats:?}");
+    assert_eq!(stats.xy.active_fraction, 0.0, "{stats:?}");
+    assert_eq!(stats.xy.samples as usize, log.updates);
+}
+
+#[test]
+fn qp_commands_respect_the_limits_by_construction_and_match_clarabel() {
+    let s = saturating(14.0);
+    let flown = esspc(&s, Some(&qp(QpSolverKind::ActiveSet)));
+    let twin = esspc(&s, Some(&qp(QpSolverKind::Clarabel)));
+    let log = run_pair(&s, flown, twin);
+    // Thrust rows are equalities at their bound when active: rounding only.
+    assert!(
+        log.thrust_excess <= 1e-9,
+        "thrust over its limit by {:e} N",
+        log.thrust_excess
+    );
+    assert!(
+        log.tilt_excess <= 1e-12,
+        "‖ū‖ over sin(tilt_max) by {:e}",
+        log.tilt_excess
+    );
+    assert!(
+        log.qp_diff <= 1e-6,
+        "active-set vs clarabel: {:e}",
+        log.qp_diff
+    );
+    let stats = log.flown.unwrap().qp_stats().unwrap();
+    // The premise: the limits bite.
+    assert!(stats.height.active_fraction > 0.02, "{stats:?}");
+    assert!(stats.xy.active_fraction > 0.02, "{stats:?}");
+    assert_eq!(
+        stats.height.iteration_limit_count + stats.xy.iteration_limit_count,
+        0
+    );
+    assert_eq!(stats.height.infeasible_count + stats.xy.infeasible_count, 0);
+}
+
+#[test]
+fn warm_start_gives_the_same_commands_in_fewer_iterations() {
+    let s = saturating(14.0);
+    let settings = qp(QpSolverKind::ActiveSet);
+    let warm = esspc(&s, Some(&settings));
+    let mut cold = esspc(&s, Some(&settings));
+    cold.set_qp_warm_start(false);
+    let log = run_pair(&s, warm, cold);
+    assert!(log.qp_diff <= 1e-9, "warm vs cold: {:e}", log.qp_diff);
+    let (w, c) = (
+        log.flown.unwrap().qp_stats().unwrap(),
+        log.twin.unwrap().qp_stats().unwrap(),
+    );
+    // Most samples have no active row (0 iterations either way), so the median is 0 for both:
+    // compare the means, and the tail.
+    assert!(
+        w.xy.iterations_mean < c.xy.iterations_mean,
+        "x–y: warm {:?} vs cold {:?}",
+        w.xy,
+        c.xy
+    );
+    assert!(
+        w.height.iterations_mean < c.height.iterations_mean,
+        "height: warm {:?} vs cold {:?}",
+        w.height,
+        c.height
+    );
+    assert!(
+        w.xy.iterations_p99 <= c.xy.iterations_p99,
+        "x–y: warm {:?} vs cold {:?}",
+        w.xy,
+        c.xy
+    );
+    eprintln!("warm {w:?}\ncold {c:?}");
+}
+
+#[test]
+fn rate_limits_hold_and_an_unreachable_one_is_dropped_and_counted() {
+    let s = saturating(6.0);
+    let dt = s.timing.position_step_s;
+    let settings = ConstraintSettings {
+        thrust_rate_max_n_s: Some(20.0),
+        tilt_rate_max_s: Some(1.0),
+        ..qp(QpSolverKind::ActiveSet)
+    };
+    let mut c = esspc(&s, Some(&settings));
+    // Drive it by hand: a step of the reference from hover, measured at rest.
+    let m = common::measurement();
+    let mut r = common::sample();
+    let mut previous: Option<(f64, nalgebra::Vector2<f64>)> = None;
+    for k in 0..40 {
+        r.position.x = if k < 5 { 0.0 } else { 2.0 };
+        r.position.z = if k < 5 { 1.0 } else { 2.5 };
+        c.update(&m, &r).unwrap();
+        let q = c.last_qp_command().unwrap();
+        if let Some((u1, ub)) = previous {
+            assert!((q.thrust - u1).abs() <= dt * 20.0 + 1e-9, "sample {k}");
+            assert!((q.u_bar - ub).amax() <= dt * 1.0 + 1e-9, "sample {k}");
+        }
+        previous = Some((q.thrust, q.u_bar));
+    }
+    let stats = c.qp_stats().unwrap();
+    assert_eq!(stats.height.infeasible_count + stats.xy.infeasible_count, 0);
+    assert!(stats.height.active_fraction > 0.0 && stats.xy.active_fraction > 0.0);
+    // A previous command outside the limits (30 N; ū beyond the polygon's reach) cannot be
+    // left within one rate step: the rate rows are dropped, the event counted, and the QP's
+    // command is still within the magnitude limits.
+    c.set_previous_commands(30.0, nalgebra::Vector2::new(0.9, 0.0));
+    c.update(&m, &r).unwrap();
+    let q = c.last_qp_command().unwrap();
+    let limits = s.controller.limits().unwrap();
+    assert!(q.thrust <= limits.thrust_max + 1e-9 && q.thrust >= limits.thrust_min - 1e-9);
+    assert!(q.u_bar.norm() <= limits.tilt_max.sin() + 1e-12);
+    let stats = c.qp_stats().unwrap();
+    assert_eq!(stats.height.infeasible_count, 1, "{stats:?}");
+    assert_eq!(stats.xy.infeasible_count, 1, "{stats:?}");
+}
+
+#[test]
+fn constraints_none_leaves_the_controller_unchanged() {
+    let s = common::builtin("circle");
+    let plain = esspc(&s, None);
+    let none = esspc(&s, Some(&ConstraintSettings::default()));
+    assert_eq!(plain, none);
+    assert!(none.qp_stats().is_none());
+    let bad = ConstraintSettings {
+        tilt_faces: 2,
+        ..qp(QpSolverKind::ActiveSet)
+    };
+    assert_eq!(
+        esspc(&s, None).with_constraints(&bad).unwrap_err().key,
+        "controller.esspc.tilt_faces"
+    );
+}

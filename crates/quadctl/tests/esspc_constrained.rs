@@ -123,52 +123,6 @@ fn qp(solver: QpSolverKind) -> ConstraintSettings {
     }
 }
 
-/// A vehicle that meets its limits (after the `saturation` scenario of constrained.md §4): mass
-/// +30 % (hover 9.44 N), thrust ≤ 13 N, tilt ≤ 0.35 rad, a 2 m / 1.5 m step at 2 s and back at
-/// 12 s, half gusts; `duration` seconds.
-fn saturating(duration: f64) -> Scenario {
-    let text = format!(
-        r#"
-name = "saturating"
-duration_s = {duration}
-[initial]
-position_m = [0.0, 0.0, 1.0]
-[plant]
-mass_scale = 1.3
-thrust_max_n = 13.0
-[controller]
-kind = "mpc-hinf"
-thrust_max_n = 13.0
-tilt_max_rad = 0.35
-[path]
-kind = "pieces"
-start_m = [0.0, 0.0, 1.0]
-[[path.piece]]
-kind = "hold"
-duration_s = 2.0
-[[path.piece]]
-kind = "step"
-duration_s = 10.0
-to_m = [2.0, 0.0, 2.5]
-[[path.piece]]
-kind = "step"
-duration_s = 18.0
-to_m = [0.0, 0.0, 1.0]
-[[disturbance]]
-channel = "force_x"
-kind = "step"
-value = 0.5
-start_s = 5.0
-[[disturbance]]
-channel = "torque_x"
-kind = "step"
-value = 0.5
-start_s = 10.0
-"#
-    );
-    toml::from_str(&text).unwrap()
-}
-
 #[test]
 fn qp_commands_equal_the_unconstrained_ones_where_no_limit_acts() {
     // The circle started on its path at rest: neither the thrust nor the tilt limit is reached.
@@ -193,7 +147,7 @@ fn qp_commands_equal_the_unconstrained_ones_where_no_limit_acts() {
 
 #[test]
 fn qp_commands_respect_the_limits_by_construction_and_match_clarabel() {
-    let s = saturating(14.0);
+    let s = common::saturating(14.0);
     let flown = esspc(&s, Some(&qp(QpSolverKind::ActiveSet)));
     let twin = esspc(&s, Some(&qp(QpSolverKind::Clarabel)));
     let log = run_pair(&s, flown, twin);
@@ -226,7 +180,7 @@ fn qp_commands_respect_the_limits_by_construction_and_match_clarabel() {
 
 #[test]
 fn warm_start_gives_the_same_commands_in_fewer_iterations() {
-    let s = saturating(14.0);
+    let s = common::saturating(14.0);
     let settings = qp(QpSolverKind::ActiveSet);
     let warm = esspc(&s, Some(&settings));
     let mut cold = esspc(&s, Some(&settings));
@@ -262,7 +216,7 @@ fn warm_start_gives_the_same_commands_in_fewer_iterations() {
 
 #[test]
 fn rate_limits_hold_and_an_unreachable_one_is_dropped_and_counted() {
-    let s = saturating(6.0);
+    let s = common::saturating(6.0);
     let dt = s.timing.position_step_s;
     let settings = ConstraintSettings {
         thrust_rate_max_n_s: Some(20.0),

@@ -94,3 +94,49 @@ pub fn sample() -> PathSample {
         yaw: 0.0,
     }
 }
+
+/// A vehicle that meets its limits (after the `saturation` scenario of constrained.md §4): mass
+/// +30 % (hover 9.44 N), thrust ≤ 13 N, tilt ≤ 0.35 rad, a 2 m / 1.5 m step at 2 s and back at
+/// 12 s, half gusts; `duration` seconds.
+pub fn saturating(duration: f64) -> Scenario {
+    let text = format!(
+        r#"
+name = "saturating"
+duration_s = {duration}
+[initial]
+position_m = [0.0, 0.0, 1.0]
+[plant]
+mass_scale = 1.3
+thrust_max_n = 13.0
+[controller]
+kind = "mpc-hinf"
+thrust_max_n = 13.0
+tilt_max_rad = 0.35
+[path]
+kind = "pieces"
+start_m = [0.0, 0.0, 1.0]
+[[path.piece]]
+kind = "hold"
+duration_s = 2.0
+[[path.piece]]
+kind = "step"
+duration_s = 10.0
+to_m = [2.0, 0.0, 2.5]
+[[path.piece]]
+kind = "step"
+duration_s = 18.0
+to_m = [0.0, 0.0, 1.0]
+[[disturbance]]
+channel = "force_x"
+kind = "step"
+value = 0.5
+start_s = 5.0
+[[disturbance]]
+channel = "torque_x"
+kind = "step"
+value = 0.5
+start_s = 10.0
+"#
+    );
+    toml::from_str(&text).unwrap()
+}

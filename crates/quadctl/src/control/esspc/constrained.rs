@@ -173,6 +173,16 @@ pub struct QpCommand {
     pub u_bar: Vector2<f64>,
 }
 
+/// One loop's QP as last solved, and the warm start prepared for the next sample (for
+/// analysis, tests and benchmarks: the problem can be handed to any [`QpSolver`]).
+#[derive(Debug, Clone, Copy)]
+pub struct QpSnapshot<'a> {
+    /// H, f, C, d of the last solve (the rows in use: rate rows dropped if they were).
+    pub problem: &'a QpProblem,
+    /// The last solution's active set shifted one move: the next sample's warm start.
+    pub next_warm_start: &'a [usize],
+}
+
 /// The solver of a loop.
 #[derive(Debug, Clone, PartialEq)]
 enum Backend {
@@ -632,6 +642,13 @@ impl Constrained {
 
     pub(crate) fn last(&self) -> Option<QpCommand> {
         self.last
+    }
+
+    pub(crate) fn snapshots(&self) -> [QpSnapshot<'_>; 2] {
+        [&self.height, &self.xy].map(|q| QpSnapshot {
+            problem: &q.problem,
+            next_warm_start: &q.warm,
+        })
     }
 
     pub(crate) fn stats(&self) -> QpStats {

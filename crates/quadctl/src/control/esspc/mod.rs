@@ -22,7 +22,7 @@ pub mod prediction;
 
 pub use axis::{AxisDesign, AxisMpc, Terminal};
 pub use constrained::{
-    ConstraintSettings, Constraints, QpCommand, QpLoopStats, QpSolverKind, QpStats,
+    ConstraintSettings, Constraints, QpCommand, QpLoopStats, QpSnapshot, QpSolverKind, QpStats,
 };
 
 use constrained::Constrained;
@@ -239,6 +239,12 @@ impl Esspc {
     /// The QP statistics of both loops since the last reset (`None` without `qp`).
     pub fn qp_stats(&self) -> Option<QpStats> {
         self.constrained.as_ref().map(|c| c.stats())
+    }
+
+    /// The QPs of the last update, `[height, x–y]`, with the warm starts prepared for the next
+    /// one (`None` without `qp`). The x–y variables are all ũx moves, then all ũy moves.
+    pub fn qp_snapshots(&self) -> Option<[QpSnapshot<'_>; 2]> {
+        self.constrained.as_ref().map(|c| c.snapshots())
     }
 
     /// What the QPs of the last update commanded, before the (S19) guard (`None` without `qp`

@@ -1,0 +1,146 @@
+//! Benchmarks of the constrained E-SSPC's QPs (S30–S32). Run with
+//! `cargo bench -p quadctl --bench qp`.
+//!
+//! The QPs are the ones the controller built on a run where the limits bite (mass +30 %,
+//! thrust ≤ 13 N, tilt ≤ 0.35 rad, a 2 m / 1.5 m step; `tests/common::saturating`), recorded
+//! with the warm start the controller prepared for each; only the samples with at least one
+//! active row are kept (the others cost one Cholesky and one check of the rows). Each
+//! benchmark iteration solves the next recorded QP, cycling:
+//!
+//! - `xy_active_set` (20 variables, 80 tilt-polygon rows), warm-started as in the controller;
+//! - `xy_active_set_cold`: the same, without warm start;
+//! - `xy_clarabel`: the same QPs through clarabel (interior point, builds its solver per solve);
+//! - `height_active_set`, `height_clarabel`: the height QP (3 variables, 6 thrust rows).
+
+use divan::{black_box, Bencher};
+use quadctl::control::esspc::{ConstraintSettings, Constraints};
+use quadctl::control::{
+    AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionCommand, PositionController,
+};
+use quadctl::error::ControlError;
+use quadctl::model::Measurement;
+use quadctl::path::PathSample;
+use quadctl::qp::{ActiveSetSolver, ClarabelSolver, QpProblem, QpSolver};
+use std::sync::{Arc, Mutex, OnceLock};
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+fn main() {
+    divan::main();
+}
+
+/// (problem, warm start prepared at the sample before) per loop and sample.
+type Recorded = Vec<(QpProblem, Vec<usize>)>;
+
+struct Recorder {
+    esspc: Esspc,
+    warm: [Vec<usize>; 2],
+    out: Arc<Mutex<[Recorded; 2]>>,
+}
+
+impl PositionController for Recorder {
+    fn reset(&mut self) {
+        self.esspc.reset();
+        self.warm = [Vec::new(), Vec::new()];
+    }
+
+    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+        let c = self.esspc.update(m, r)?;
+        let snaps = self.esspc.qp_snapshots().expect("qp");
+        let mut out = self.out.lock().unwrap();
+        for (i, s) in snaps.iter().enumerate() {
+            let warm = std::mem::replace(&mut self.warm[i], s.next_warm_start.to_vec());
+            out[i].push((s.problem.clone(), warm));
+        }
+        Ok(c)
+    }
+}
+
+/// The recorded QPs with an active row, [height, x–y].
+fn samples() -> &'static [Recorded; 2] {
+    static SAMPLES: OnceLock<[Recorded; 2]> = OnceLock::new();
+    SAMPLES.get_or_init(|| {
+        let s = common::saturating(30.0);
+        let c = &s.controller;
+        let vehicle = s.vehicle.params().unwrap();
+        let settings = ConstraintSettings {
+            constraints: Constraints::Qp,
+            ..ConstraintSettings::default()
+        };
+        let esspc = Esspc::new(
+            &vehicle,
+            &c.esspc,
+            &c.limits().unwrap(),
+            s.timing.position_step_s,
+            c.integral_action,
+            c.anti_windup,
+        )
+        .unwrap()
+        .with_constraints(&settings)
+        .unwrap();
+        let out = Arc::new(Mutex::new([Vec::new(), Vec::new()]));
+        let h_att = s.timing.attitude_step_s;
+        let attitude =
+            HinfAttitude::new(&vehicle, &c.hinf, h_att, c.integral_action, c.anti_windup).unwrap();
+        let filter = AttitudeFilter::new(c.filter.kind(), h_att).unwrap();
+        let mut sim = s.build().unwrap();
+        let recorder = Recorder {
+            esspc,
+            warm: [Vec::new(), Vec::new()],
+            out: Arc::clone(&out),
+        };
+        sim.controller = Cascade::new(Box::new(recorder), filter, Box::new(attitude));
+        sim.run();
+        let all = std::mem::take(&mut *out.lock().unwrap());
+        all.map(|loop_samples| {
+            let mut solver = ActiveSetSolver::new(20, 120, 50).unwrap();
+            loop_samples
+                .into_iter()
+                .filter(|(p, _)| !solver.solve(p, &[]).unwrap().active().is_empty())
+                .collect()
+        })
+    })
+}
+
+fn bench_solver(b: Bencher, loop_index: usize, solver: &mut impl QpSolver, warm: bool) {
+    let qps = &samples()[loop_index];
+    assert!(!qps.is_empty());
+    let mut i = 0;
+    b.bench_local(|| {
+        i = (i + 1) % qps.len();
+        let (p, w) = &qps[i];
+        let guess: &[usize] = if warm { w } else { &[] };
+        black_box(solver.solve(black_box(p), guess).unwrap().x()[0])
+    });
+}
+
+/// x–y QP (20 variables, 80 polygon rows), active set, warm start as in the controller.
+#[divan::bench]
+fn xy_active_set(b: Bencher) {
+    bench_solver(b, 1, &mut ActiveSetSolver::new(20, 120, 50).unwrap(), true);
+}
+
+/// x–y QP, active set, cold start.
+#[divan::bench]
+fn xy_active_set_cold(b: Bencher) {
+    bench_solver(b, 1, &mut ActiveSetSolver::new(20, 120, 50).unwrap(), false);
+}
+
+/// x–y QP through clarabel.
+#[divan::bench(sample_count = 20)]
+fn xy_clarabel(b: Bencher) {
+    bench_solver(b, 1, &mut ClarabelSolver::new(20, 120, 50).unwrap(), false);
+}
+
+/// Height QP (3 variables, 6 rows), active set, warm start as in the controller.
+#[divan::bench]
+fn height_active_set(b: Bencher) {
+    bench_solver(b, 0, &mut ActiveSetSolver::new(3, 12, 50).unwrap(), true);
+}
+
+/// Height QP through clarabel.
+#[divan::bench(sample_count = 20)]
+fn height_clarabel(b: Bencher) {
+    bench_solver(b, 0, &mut ClarabelSolver::new(3, 12, 50).unwrap(), false);
+}

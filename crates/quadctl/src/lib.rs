@@ -17,6 +17,8 @@
 //! - [`model`]: kinematics, design model, plant, actuator, disturbances, parameters;
 //! - [`integrate`]: one RK4 step;
 //! - [`control`]: the controllers (attitude-reference filter, nonlinear H∞);
+//! - [`qp`]: dense convex QP solvers for the constrained E-SSPC (S32): Goldfarb–Idnani active
+//!   set and the clarabel reference;
 //!
 //! Errors: configuration problems are [`error::ConfigError`] (with the scenario key), controller
 //! failures are [`error::ControlError`]; the library does not panic on bad input.

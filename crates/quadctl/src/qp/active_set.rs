@@ -131,7 +131,8 @@ impl ActiveSetSolver {
                 let v = self.l[self.at(c, k)];
                 s -= v * v;
             }
-            if !(s > 0.0) {
+            // `s > 0.0` is false for a NaN too.
+            if s.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 return Err(QpError::NotPositiveDefinite);
             }
             let diag = s.sqrt();

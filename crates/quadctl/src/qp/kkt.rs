@@ -48,17 +48,22 @@ pub fn residuals(problem: &QpProblem, x: &[f64], lambda: &[f64]) -> KktResiduals
     let mut out = KktResiduals::default();
     // A check, not a control step: it may allocate.
     let mut grad = vec![0.0; n];
-    for i in 0..n {
-        grad[i] = problem.linear()[i] + (0..n).map(|j| problem.hessian(i, j) * x[j]).sum::<f64>();
+    for (i, g) in grad.iter_mut().enumerate() {
+        *g = problem.linear()[i]
+            + x[..n]
+                .iter()
+                .enumerate()
+                .map(|(j, xj)| problem.hessian(i, j) * xj)
+                .sum::<f64>();
     }
-    for r in 0..m {
+    for (r, &l) in lambda[..m].iter().enumerate() {
         let row = problem.row(r);
         let slack = problem.bound()[r] - row.iter().zip(x).map(|(a, b)| a * b).sum::<f64>();
         out.primal = out.primal.max(-slack);
-        out.dual = out.dual.max(-lambda[r]);
-        out.complementarity = out.complementarity.max((lambda[r] * slack).abs());
+        out.dual = out.dual.max(-l);
+        out.complementarity = out.complementarity.max((l * slack).abs());
         for (g, c) in grad.iter_mut().zip(row) {
-            *g += c * lambda[r];
+            *g += c * l;
         }
     }
     out.stationarity = grad.iter().fold(0.0, |a, g| a.max(g.abs()));

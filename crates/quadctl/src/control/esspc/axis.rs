@@ -196,12 +196,13 @@ impl AxisMpc {
             }
         }
         let f = problem.linear_mut();
-        for i in 0..nu {
-            let mut acc = 0.0;
-            for c in 0..n {
-                acc += self.l0[(i, c)] * x[c];
-            }
-            f[offset + i] = beta * acc;
+        for (i, fi) in f[offset..offset + nu].iter_mut().enumerate() {
+            let acc: f64 = x[..n]
+                .iter()
+                .enumerate()
+                .map(|(c, xc)| self.l0[(i, c)] * xc)
+                .sum();
+            *fi = beta * acc;
         }
     }
 

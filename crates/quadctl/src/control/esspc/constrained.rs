@@ -183,17 +183,17 @@ pub struct QpSnapshot<'a> {
     pub next_warm_start: &'a [usize],
 }
 
-/// The solver of a loop.
+/// The solver of a loop (boxed: the workspaces differ in size; built once, never per sample).
 #[derive(Debug, Clone, PartialEq)]
 enum Backend {
-    ActiveSet(ActiveSetSolver),
+    ActiveSet(Box<ActiveSetSolver>),
     Clarabel(ClarabelSolver),
 }
 
 impl Backend {
     fn new(kind: QpSolverKind, n: usize, m: usize, cap: usize) -> Result<Self, QpError> {
         Ok(match kind {
-            QpSolverKind::ActiveSet => Self::ActiveSet(ActiveSetSolver::new(n, m, cap)?),
+            QpSolverKind::ActiveSet => Self::ActiveSet(Box::new(ActiveSetSolver::new(n, m, cap)?)),
             QpSolverKind::Clarabel => Self::Clarabel(ClarabelSolver::new(n, m, cap)?),
         })
     }

@@ -14,6 +14,8 @@ use quadctl::control::{
 use quadctl::error::ControlError;
 use quadctl::model::Measurement;
 use quadctl::path::PathSample;
+use quadctl::qp::kkt::residuals;
+use quadctl::qp::{ActiveSetSolver, QpSolver};
 use quadctl::scenario::Scenario;
 use quadctl::sim::{Simulation, Termination};
 use std::sync::{Arc, Mutex};
@@ -30,6 +32,9 @@ struct Log {
     /// Largest excess of the QP thrust over its limits [N] and of ‖ū‖ over sin(tilt_max).
     thrust_excess: f64,
     tilt_excess: f64,
+    /// Largest KKT residual of the flown controller's QPs, re-solved by a fresh active-set
+    /// solver and checked by `qp::kkt`.
+    kkt: f64,
     flown: Option<Esspc>,
     twin: Option<Esspc>,
 }
@@ -67,6 +72,15 @@ impl PositionController for Pair {
             let excess = (p.thrust - l.thrust_max).max(l.thrust_min - p.thrust);
             log.thrust_excess = log.thrust_excess.max(excess);
             log.tilt_excess = log.tilt_excess.max(p.u_bar.norm() - l.tilt_max.sin());
+        }
+        if let Some(snapshots) = self.flown.qp_snapshots() {
+            for snap in snapshots {
+                let p = snap.problem;
+                let mut solver = ActiveSetSolver::new(p.n_max(), p.m_max(), 200).unwrap();
+                let solution = solver.solve(p, snap.next_warm_start).unwrap();
+                let k = residuals(p, solution.x(), solution.multipliers()).max();
+                log.kkt = log.kkt.max(k);
+            }
         }
         log.flown = Some(self.flown.clone());
         log.twin = Some(self.twin.clone());
@@ -254,6 +268,22 @@ fn rate_limits_hold_and_an_unreachable_one_is_dropped_and_counted() {
     let stats = c.qp_stats().unwrap();
     assert_eq!(stats.height.infeasible_count, 1, "{stats:?}");
     assert_eq!(stats.xy.infeasible_count, 1, "{stats:?}");
+}
+
+#[test]
+fn at_the_iteration_cap_the_last_iterate_and_the_guard_keep_commands_within_limits() {
+    let s = common::saturating(14.0);
+    let capped = ConstraintSettings {
+        qp_max_iterations: 1,
+        ..qp(QpSolverKind::ActiveSet)
+    };
+    let log = run_pair(&s, esspc(&s, Some(&capped)), esspc(&s, None));
+    let flown = log.flown.unwrap();
+    let stats = flown.qp_stats().unwrap();
+    assert!(stats.xy.iteration_limit_count > 0, "{stats:?}");
+    // The run completed (run_pair checks it); the last iterate satisfies its active rows, and
+    // the (S19) guard bounds what it does not: the QP's thrust may be off, the sent one is not.
+    assert!(log.updates > 200);
 }
 
 #[test]

@@ -19,6 +19,8 @@
 //! - [`integrate`]: one RK4 step;
 //! - [`control`]: the controllers (attitude-reference filter, nonlinear H∞);
 //! - [`docs`]: the documentation pages (models, control laws, simulation, metrics, file formats);
+//! - [`qp`]: dense convex QP solvers for the constrained E-SSPC (S32): Goldfarb–Idnani active
+//!   set and the clarabel reference;
 //!
 //! Errors: configuration problems are [`error::ConfigError`] (with the scenario key), controller
 //! failures are [`error::ControlError`]; the library does not panic on bad input.
@@ -38,6 +40,7 @@ pub mod metrics;
 #[allow(missing_docs)]
 pub mod model;
 pub mod path;
+pub mod qp;
 pub mod scenario;
 pub mod sim;
 

@@ -21,6 +21,7 @@
 //! Errors: configuration problems are [`error::ConfigError`] (with the scenario key), controller
 //! failures are [`error::ControlError`]; the library does not panic on bad input.
 
+pub mod campaign;
 pub mod control;
 pub mod error;
 pub mod grid;

@@ -1,0 +1,101 @@
+//! A scenario value as a campaign file writes it (`set`, `choice` values) and as a draw produces
+//! it: the TOML scalars and arrays of them. Tables are not values: a key path names a leaf.
+
+use std::fmt;
+
+/// One scenario value.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(untagged))]
+pub enum Value {
+    /// `true` / `false`.
+    Bool(bool),
+    /// A TOML integer (also every drawn `integer` and `seed`).
+    Integer(i64),
+    /// A TOML float (every drawn continuous value).
+    Float(f64),
+    /// A string (a word such as `"backstepping"`).
+    String(String),
+    /// An array of values.
+    Array(Vec<Value>),
+}
+
+impl Value {
+    /// The value as a number, if it is one (an integer converts to f64).
+    pub fn as_f64(&self) -> Option<f64> {
+        match self {
+            Self::Float(x) => Some(*x),
+            Self::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+
+    /// The value as a string, if it is one.
+    pub fn as_str(&self) -> Option<&str> {
+        match self {
+            Self::String(s) => Some(s),
+            _ => None,
+        }
+    }
+}
+
+impl fmt::Display for Value {
+    /// TOML spelling: `1.3`, `7`, `true`, `"qp"`, `[1.0, 2.0]` (floats always with a point or
+    /// exponent, strings quoted, as a `--set` value reads back).
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Bool(b) => write!(f, "{b}"),
+            Self::Integer(i) => write!(f, "{i}"),
+            Self::Float(x) => {
+                if x.is_finite() && x.fract() == 0.0 && x.abs() < 1e15 {
+                    write!(f, "{x:.1}")
+                } else {
+                    write!(f, "{x:?}")
+                }
+            }
+            Self::String(s) => write!(f, "{s:?}"),
+            Self::Array(items) => {
+                write!(f, "[")?;
+                for (i, v) in items.iter().enumerate() {
+                    if i > 0 {
+                        write!(f, ", ")?;
+                    }
+                    write!(f, "{v}")?;
+                }
+                write!(f, "]")
+            }
+        }
+    }
+}
+
+#[cfg(feature = "serde")]
+impl From<Value> for toml::Value {
+    fn from(v: Value) -> Self {
+        match v {
+            Value::Bool(b) => toml::Value::Boolean(b),
+            Value::Integer(i) => toml::Value::Integer(i),
+            Value::Float(x) => toml::Value::Float(x),
+            Value::String(s) => toml::Value::String(s),
+            Value::Array(items) => toml::Value::Array(items.into_iter().map(Into::into).collect()),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn values_print_as_toml() {
+        assert_eq!(Value::Float(1.0).to_string(), "1.0");
+        assert_eq!(Value::Float(0.1).to_string(), "0.1");
+        assert_eq!(Value::Integer(3).to_string(), "3");
+        assert_eq!(Value::String("qp".into()).to_string(), "\"qp\"");
+        assert_eq!(
+            Value::Array(vec![Value::Float(1.5), Value::Bool(false)]).to_string(),
+            "[1.5, false]"
+        );
+        assert_eq!(Value::Integer(2).as_f64(), Some(2.0));
+        assert_eq!(Value::Bool(true).as_f64(), None);
+    }
+}

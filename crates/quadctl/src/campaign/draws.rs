@@ -119,6 +119,35 @@ pub enum Support {
     Seeds,
 }
 
+impl Support {
+    /// The values to validate a key with, so that a campaign can refuse at load a distribution
+    /// that reaches an invalid scenario value: a key whose valid values form an interval (every
+    /// range rule of a scenario key does) accepts the whole support if and only if it accepts
+    /// these. A closed end is itself; an open end is the nearest float inside it; an unbounded
+    /// side is ±`f64::MAX` (refused by any bounded rule, accepted by "any finite number");
+    /// integers their ends; a choice every value; seeds 0 and 2⁶³ − 1.
+    pub fn extremes(&self) -> Vec<Value> {
+        match self {
+            Self::Real { low, high } => {
+                let low = match low {
+                    End::Closed(x) => *x,
+                    End::Open(x) => x.next_up(),
+                    End::Unbounded => f64::MIN,
+                };
+                let high = match high {
+                    End::Closed(x) => *x,
+                    End::Open(x) => x.next_down(),
+                    End::Unbounded => f64::MAX,
+                };
+                vec![Value::Float(low), Value::Float(high)]
+            }
+            Self::Integers { low, high } => vec![Value::Integer(*low), Value::Integer(*high)],
+            Self::Values(values) => values.clone(),
+            Self::Seeds => vec![Value::Integer(0), Value::Integer(i64::MAX)],
+        }
+    }
+}
+
 /// A rule a distribution's parameters break.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum DistributionRule {
@@ -741,6 +770,27 @@ mod tests {
             weights: Some(vec![0.0, 1.0]),
         };
         assert_eq!(c.support(None), Support::Values(vec![Value::Integer(2)]));
+        // An untruncated normal reaches every real: its extremes are the largest floats.
+        let n = Distribution::Normal {
+            mean: 1.0,
+            std: 0.3,
+            low: None,
+            high: None,
+        };
+        assert_eq!(
+            n.support(None).extremes(),
+            vec![Value::Float(f64::MIN), Value::Float(f64::MAX)]
+        );
+        assert_eq!(
+            ln.support(None).extremes()[0],
+            Value::Float(f64::from_bits(1))
+        );
+        assert_eq!(
+            Distribution::Integer { low: -1, high: 4 }
+                .support(None)
+                .extremes(),
+            vec![Value::Integer(-1), Value::Integer(4)]
+        );
     }
 
     #[test]

@@ -7,6 +7,8 @@
 //!   share; [`wilcoxon`]: the signed-rank test as `scipy.stats.wilcoxon` computes it;
 //! - [`spec`] (feature `serde`): the campaign file's tables and their validation.
 
+#![deny(missing_docs)]
+
 pub mod draws;
 #[cfg(feature = "serde")]
 pub mod spec;

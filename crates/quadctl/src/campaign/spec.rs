@@ -453,8 +453,8 @@ impl VaryTable {
     /// An integer bound of `integer`.
     fn integer(&self, parameter: &'static str, value: &Option<f64>) -> Result<i64, SpecError> {
         let x = self.required("integer", parameter, value)?;
-        // 2⁶³ is exactly representable; anything below it in magnitude with no fraction fits.
-        if x.fract() == 0.0 && x.abs() < 9.223_372_036_854_775_808e18 {
+        // `i64::MAX as f64` is 2⁶³ exactly: a whole number in [−2⁶³, 2⁶³) fits.
+        if x.fract() == 0.0 && x >= i64::MIN as f64 && x < i64::MAX as f64 {
             Ok(x as i64)
         } else {
             Err(VaryError::Distribution {

@@ -115,3 +115,12 @@ fn paper_mc_onsets_are_drawn_on_the_time_grid() {
         }
     }
 }
+
+#[test]
+fn the_campaign_file_writes_back_as_it_reads() {
+    let file = quadctl::campaign::CampaignFile::from_toml(PAPER_MC).unwrap();
+    let text = toml::to_string(&file).unwrap();
+    let again = quadctl::campaign::CampaignFile::from_toml(&text).unwrap();
+    assert_eq!(file, again, "{text}");
+    assert_eq!(again.validate().unwrap(), paper_mc());
+}

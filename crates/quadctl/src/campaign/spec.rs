@@ -98,13 +98,38 @@ impl Base {
 }
 
 /// One entry of `controllers`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum ControllerEntry {
     /// A controller kind, e.g. `"mpc-hinf"`.
     Name(String),
     /// A named override set.
     Table(ControllerTable),
+}
+
+/// A string or a table, with the table's own messages (`unknown field `sett``) rather than
+/// serde's "did not match any variant" of an untagged enum.
+impl<'de> Deserialize<'de> for ControllerEntry {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct EntryVisitor;
+        impl<'de> serde::de::Visitor<'de> for EntryVisitor {
+            type Value = ControllerEntry;
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a controller name or a table { name, set }")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Self::Value, E> {
+                Ok(ControllerEntry::Name(v.to_string()))
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                map: A,
+            ) -> Result<Self::Value, A::Error> {
+                ControllerTable::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+                    .map(ControllerEntry::Table)
+            }
+        }
+        deserializer.deserialize_any(EntryVisitor)
+    }
 }
 
 /// `{ name = "…", set = { … } }`.
@@ -638,6 +663,21 @@ controllers = ["mpc-hinf", "backstepping"]
         assert!(matches!(e, SpecError::DuplicateController { index: 1, .. }));
         let e = swap("base = \"circle\"", "base = [\"circle\", \"circle\"]").unwrap_err();
         assert_eq!(e, SpecError::DuplicateBase("circle".into()));
+        let e = swap(
+            "controllers = [\"mpc-hinf\", \"backstepping\"]",
+            "controllers = [{ name = \"x\", sett = {} }]",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("unknown field `sett`"), "{e}");
+        let e = swap(
+            "controllers = [\"mpc-hinf\", \"backstepping\"]",
+            "controllers = [3]",
+        )
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("a controller name or a table"),
+            "{e}"
+        );
         let e = swap("seed = 1", "seed = 1\ncolour = 3").unwrap_err();
         assert!(e.to_string().contains("colour"), "{e}");
         let e = swap(
@@ -677,6 +717,20 @@ controllers = ["mpc-hinf", "backstepping"]
         assert_eq!(
             c.controllers[1].set,
             vec![("controller.hinf.w1".into(), Value::Float(2.0))]
+        );
+    }
+
+    #[test]
+    fn a_same_as_cycle_is_refused_with_the_key() {
+        let e = CampaignSpec::from_toml(&format!(
+            "{HEAD}\n[[vary]]\nkey = \"plant.mass_scale\"\nsame_as = \"plant.inertia_scale\"\n\
+             [[vary]]\nkey = \"plant.inertia_scale\"\nsame_as = \"plant.mass_scale\""
+        ))
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "vary `plant.mass_scale`: same_as makes a cycle \
+             (plant.mass_scale -> plant.inertia_scale -> plant.mass_scale)"
         );
     }
 

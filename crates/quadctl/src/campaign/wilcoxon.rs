@@ -241,6 +241,32 @@ mod tests {
     }
 
     #[test]
+    fn flipping_every_sign_changes_nothing() {
+        // One case per method: exact (n = 20), permutation (ties, n = 9), asymptotic (n = 60).
+        let cases: [Vec<f64>; 3] = [
+            (1..=20)
+                .map(|i| f64::from(i) * if i % 3 == 0 { -1.0 } else { 1.0 })
+                .collect(),
+            vec![1.0, 1.0, -2.0, 3.0, 0.0, 4.0, 4.0, 5.0, -6.0],
+            (1..=60).map(|i| f64::from(i % 7) - 2.0).collect(),
+        ];
+        for (d, method) in cases.iter().zip([
+            WilcoxonMethod::Exact,
+            WilcoxonMethod::Permutation,
+            WilcoxonMethod::Asymptotic,
+        ]) {
+            let flipped: Vec<f64> = d.iter().map(|x| -x).collect();
+            let (a, b) = (wilcoxon(d).unwrap(), wilcoxon(&flipped).unwrap());
+            assert_eq!(a.method, method);
+            assert_eq!(a.statistic, b.statistic);
+            assert!(
+                (a.p_value - b.p_value).abs() <= 1e-15 * a.p_value,
+                "{a:?} {b:?}"
+            );
+        }
+    }
+
+    #[test]
     fn bad_input_is_an_error() {
         assert_eq!(wilcoxon(&[]), Err(StatsError::Empty));
         assert_eq!(wilcoxon(&[0.0, 0.0]), Err(StatsError::AllZero));

@@ -30,5 +30,6 @@ pub mod model;
 pub mod path;
 pub mod scenario;
 pub mod sim;
+pub mod wind;
 
 pub use error::{ConfigError, ControlError, Rule};

@@ -3,11 +3,13 @@
 //! ([`plant`], uncertain [`params::PlantParams`], [`actuator`] limits, [`disturbance`]s).
 
 pub mod actuator;
+pub mod allocation;
 pub mod design;
 pub mod disturbance;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
+pub mod rotor_geometry;
 
 pub use actuator::{ActuatorLimits, AppliedInput, Saturation};
 pub use design::{RotationalModel, RotationalTerms};

@@ -9,7 +9,9 @@ pub mod disturbance;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
+pub mod presets;
 pub mod rotor_geometry;
+pub mod rotors;
 
 pub use actuator::{ActuatorLimits, AppliedInput, Saturation};
 pub use design::{RotationalModel, RotationalTerms};

@@ -107,14 +107,75 @@ impl PlantState {
     }
 }
 
-/// The state as a vector-space element for RK4 (the quaternion as a plain 4-vector; it is
-/// renormalised once after the step).
+/// The rigid-body state as a vector-space element for RK4 (the quaternion as a plain 4-vector;
+/// it is renormalised once after the step). Shared by the ideal plant (S7) and the rotor plant
+/// (S26), which adds its rotor speeds beside it.
 #[derive(Debug, Clone, Copy)]
-struct Flat {
-    p: Vector3<f64>,
-    v: Vector3<f64>,
-    q: Quaternion<f64>,
-    w: Vector3<f64>,
+pub(crate) struct Flat {
+    pub(crate) p: Vector3<f64>,
+    pub(crate) v: Vector3<f64>,
+    pub(crate) q: Quaternion<f64>,
+    pub(crate) w: Vector3<f64>,
+}
+
+impl Flat {
+    /// The flat form of a state.
+    #[inline]
+    pub(crate) fn from_state(state: &PlantState) -> Self {
+        Self {
+            p: state.position,
+            v: state.velocity,
+            q: *state.attitude.quaternion(),
+            w: state.body_rate,
+        }
+    }
+
+    /// An RK4 stage as a state, its attitude normalised.
+    #[inline]
+    pub(crate) fn stage_state(&self) -> PlantState {
+        PlantState {
+            position: self.p,
+            velocity: self.v,
+            attitude: UnitQuaternion::new_normalize(self.q),
+            body_rate: self.w,
+        }
+    }
+
+    /// The state after a step, q renormalised (once per step, here). A NaN quaternion stays NaN
+    /// and is caught by the divergence check (S11).
+    #[inline]
+    pub(crate) fn into_state(self) -> PlantState {
+        PlantState {
+            position: self.p,
+            velocity: self.v,
+            attitude: UnitQuaternion::new_unchecked(self.q / self.q.norm()),
+            body_rate: self.w,
+        }
+    }
+}
+
+/// The rigid-body right-hand side shared by (S7) and (S26): ṗ = v,
+/// m_p v̇ = `force_w` − m_p g e3 + F_d, q̇ = ½ q ⊗ [0, ω], J_p ω̇ = `torque_b` − ω × J_p ω + τ_d,
+/// with the applied force `force_w` [N, inertial] and torque `torque_b` [N·m, body].
+#[inline]
+pub(crate) fn rigid_body_rates(
+    params: &PlantParams,
+    x: &Flat,
+    force_w: &Vector3<f64>,
+    torque_b: &Vector3<f64>,
+    wrench: &Wrench,
+) -> Flat {
+    let m = params.mass;
+    let acc = (force_w - m * params.gravity * Vector3::z() + wrench.force_w) / m;
+    let q_dot = x.q * Quaternion::from_imag(x.w) * 0.5;
+    let j_w = params.inertia * x.w;
+    let w_dot = params.inertia_inverse * (torque_b - x.w.cross(&j_w) + wrench.torque_b);
+    Flat {
+        p: x.v,
+        v: acc,
+        q: q_dot,
+        w: w_dot,
+    }
 }
 
 impl Add for Flat {
@@ -171,20 +232,13 @@ impl Plant {
             2.0 * (j * k - w * i),
             w * w - i * i - j * j + k * k,
         ) / norm2;
-        let m = self.params.mass;
-        let acc = (input.thrust * thrust_dir - m * self.params.gravity * Vector3::z()
-            + wrench.force_w)
-            / m;
-        let q_dot = x.q * Quaternion::from_imag(x.w) * 0.5;
-        let j_w = self.params.inertia * x.w;
-        let w_dot =
-            self.params.inertia_inverse * (input.torque_body - x.w.cross(&j_w) + wrench.torque_b);
-        Flat {
-            p: x.v,
-            v: acc,
-            q: q_dot,
-            w: w_dot,
-        }
+        rigid_body_rates(
+            &self.params,
+            x,
+            &(input.thrust * thrust_dir),
+            &input.torque_body,
+            wrench,
+        )
     }
 
     /// One RK4 step of length `h` [s] with the input and the wrench held (zero-order hold,
@@ -209,29 +263,11 @@ impl Plant {
     where
         F: Fn(f64, &PlantState) -> (AppliedInput, Wrench),
     {
-        let x = Flat {
-            p: state.position,
-            v: state.velocity,
-            q: *state.attitude.quaternion(),
-            w: state.body_rate,
-        };
+        let x = Flat::from_state(state);
         let y = rk4_step(&x, t, h, |ts, s| {
-            let stage = PlantState {
-                position: s.p,
-                velocity: s.v,
-                attitude: UnitQuaternion::new_normalize(s.q),
-                body_rate: s.w,
-            };
-            let (input, wrench) = inputs(ts, &stage);
+            let (input, wrench) = inputs(ts, &s.stage_state());
             self.derivative(s, &input, &wrench)
         });
-        PlantState {
-            position: y.p,
-            velocity: y.v,
-            // Renormalised once per step, here. A NaN quaternion stays NaN and is caught by the
-            // divergence check (S11).
-            attitude: UnitQuaternion::new_unchecked(y.q / y.q.norm()),
-            body_rate: y.w,
-        }
+        y.into_state()
     }
 }

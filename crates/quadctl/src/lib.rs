@@ -15,6 +15,7 @@
 //!
 //! ## Layout
 //! - [`model`]: kinematics, design model, plant, actuator, disturbances, parameters;
+//! - [`wind`]: mean wind, wind gusts and Dryden turbulence (S28–S29);
 //! - [`integrate`]: one RK4 step;
 //! - [`control`]: the controllers (attitude-reference filter, nonlinear H∞);
 //!

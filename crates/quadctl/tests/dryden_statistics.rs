@@ -38,9 +38,10 @@ fn check_sigma(h: f64) {
     let recs = records(h);
     let sigma = generator(0, h).scales().sigma;
     for axis in 0..3 {
-        let (sum2, count) = recs.iter().flatten().fold((0.0, 0usize), |(s, c), x| {
-            (s + x[axis] * x[axis], c + 1)
-        });
+        let (sum2, count) = recs
+            .iter()
+            .flatten()
+            .fold((0.0, 0usize), |(s, c), x| (s + x[axis] * x[axis], c + 1));
         let measured = (sum2 / count as f64).sqrt();
         let ratio = measured / sigma[axis];
         println!(

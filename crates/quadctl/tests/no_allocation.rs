@@ -113,3 +113,44 @@ fn the_simulation_loop_allocates_independently_of_its_length() {
         "{short} allocations per run (the counter counts)"
     );
 }
+
+#[test]
+fn rotor_plant_allocation_and_wind_steps_allocate_nothing() {
+    use quadctl::model::allocation::{AllocationMode, Allocator};
+    use quadctl::model::presets::VehiclePreset;
+    use quadctl::model::rotors::RotorPlant;
+    use quadctl::model::{PlantModel, RotorVehicle};
+    use quadctl::wind::{DrydenParams, WindField, WindSpec};
+
+    let preset = VehiclePreset::Hummingbird;
+    let rotors = preset.rotors();
+    let body = PlantParams::nominal(&preset.vehicle()).unwrap();
+    let model = PlantModel::Rotors(RotorVehicle {
+        plant: RotorPlant::new(body, &rotors, 0.9, true).unwrap(),
+        allocator: Allocator::from_rotors(&rotors, AllocationMode::Prioritized).unwrap(),
+    });
+    let spec = WindSpec {
+        mean: Vector3::new(2.0, 0.0, 0.0),
+        gusts: Vec::new(),
+        turbulence: Some(DrydenParams::new(10.0, 7.7, 3)),
+    };
+    let mut wind = WindField::new(&spec, 1e-3).unwrap();
+    let m = common::measurement();
+    let trig = EulerTrig::new(&m.eta);
+    let mut state = model.initial_state(
+        PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot),
+        preset.vehicle().hover_thrust(),
+    );
+    let (n, _) = allocations(|| {
+        for k in 0..100u64 {
+            // An infeasible yaw request every other step exercises the prioritized branch.
+            let yaw = if k % 2 == 0 { 0.01 } else { 1.0 };
+            let act = model.actuate(&trig, 5.0, &Vector3::new(0.01, 0.0, yaw));
+            let w = wind.sample(k, k as f64 * 1e-3);
+            state = model.step(&state, &act, &w, &Wrench::default(), 1e-3);
+        }
+        wind.reset();
+    });
+    assert!(state.is_finite());
+    assert_eq!(n, 0, "{n} allocations in 100 rotor-plant steps");
+}

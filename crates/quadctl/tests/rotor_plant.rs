@@ -97,7 +97,9 @@ fn plant_of(preset: VehiclePreset, aero: bool, motor_tau: Option<f64>) -> RotorP
 fn hover_speed_with_aero_off_is_an_equilibrium_for_10_s() {
     for preset in VehiclePreset::ALL {
         let plant = plant_of(preset, false, None);
-        let omega = plant.rotors().hover_speed(plant.body().mass * plant.body().gravity);
+        let omega = plant
+            .rotors()
+            .hover_speed(plant.body().mass * plant.body().gravity);
         let start = RotorState {
             body: PlantState::from_euler(
                 Vector3::new(1.0, -2.0, 3.0),

@@ -130,6 +130,24 @@ impl Allocator {
         })
     }
 
+    /// The allocation of a vehicle's nominal rotors (see [`Allocator::new`]).
+    ///
+    /// # Errors
+    /// As [`Allocator::new`].
+    pub fn from_rotors(
+        rotors: &super::rotors::RotorParams,
+        mode: AllocationMode,
+    ) -> Result<Self, ConfigError> {
+        Self::new(
+            &rotors.geometry,
+            rotors.k_eta,
+            rotors.k_m,
+            rotors.speed_min,
+            rotors.speed_max,
+            mode,
+        )
+    }
+
     /// A.
     pub fn matrix(&self) -> &Matrix4<f64> {
         &self.matrix

@@ -1,6 +1,11 @@
 //! The two models of model.md, kept apart: the **design model** the controllers know
 //! ([`design`], nominal [`params::VehicleParams`]) and the **plant** the simulator integrates
 //! ([`plant`], uncertain [`params::PlantParams`], [`actuator`] limits, [`disturbance`]s).
+//!
+//! The second plant kind, a rotor-level vehicle (S24–S27): [`rotor_geometry`] (layouts),
+//! [`rotors`] (motors, aerodynamics, rigid body), [`allocation`] (from (U1, τ_b) to rotor-speed
+//! commands), [`presets`] (`paper`, `hummingbird`, `crazyflie`); [`plant_kind`] holds either
+//! plant behind one step interface.
 
 pub mod actuator;
 pub mod allocation;
@@ -9,6 +14,7 @@ pub mod disturbance;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
+pub mod plant_kind;
 pub mod presets;
 pub mod rotor_geometry;
 pub mod rotors;
@@ -19,3 +25,4 @@ pub use disturbance::{Channel, Disturbance, Disturbances, Profile, Wrench};
 pub use kinematics::EulerTrig;
 pub use params::{PlantParams, VehicleParams};
 pub use plant::{Measurement, Plant, PlantState};
+pub use plant_kind::{Actuation, PlantKind, PlantModel, RotorVehicle, VehicleState};

@@ -175,11 +175,7 @@ impl RotorPlant {
         let mut rotors = *rotors;
         rotors.k_eta *= coefficient_scale;
         rotors.k_m *= coefficient_scale;
-        Ok(Self {
-            body,
-            rotors,
-            aero,
-        })
+        Ok(Self { body, rotors, aero })
     }
 
     /// The rigid-body parameters.
@@ -277,13 +273,7 @@ impl RotorPlant {
         };
         let y = rk4_step(&x, 0.0, h, |_, s| {
             let stage = s.body.stage_state();
-            let w = self.wrench(
-                &stage.attitude,
-                &s.body.v,
-                &s.body.w,
-                &s.omega,
-                wind_w,
-            );
+            let w = self.wrench(&stage.attitude, &s.body.v, &s.body.w, &s.omega, wind_w);
             let force_w = stage.attitude.transform_vector(&w.force_b);
             RotorFlat {
                 body: rigid_body_rates(&self.body, &s.body, &force_w, &w.torque_b, disturbance),

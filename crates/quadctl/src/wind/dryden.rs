@@ -436,7 +436,10 @@ mod tests {
         assert_eq!(u, Vector3::y());
         assert_eq!(v, -Vector3::x());
         assert_eq!(w, Vector3::z());
-        assert_eq!(turbulence_axes(&Vector3::new(0.0, 0.0, 2.0))[0], Vector3::x());
+        assert_eq!(
+            turbulence_axes(&Vector3::new(0.0, 0.0, 2.0))[0],
+            Vector3::x()
+        );
         assert_eq!(advection_speed(&Vector3::new(0.0, 0.3, 0.4), 1.0), 1.0);
         assert_eq!(advection_speed(&Vector3::new(0.0, 3.0, 4.0), 1.0), 5.0);
     }

@@ -3,7 +3,8 @@
 //! 8 seeds × 3000 s = 24 000 s ≈ 10 600 correlation times of u. With ~2000 or more a correct
 //! generator meets ±5 % in σ with a margin of about 3 standard errors (the sample variance of a
 //! first-order process over a record of length T_rec has a relative standard error
-//! √(2 T / T_rec)). Run in release mode (`cargo test --release --test dryden_statistics`).
+//! √(2 T / T_rec)). The statistical tests run in release mode only (`cargo test --release --test
+//! dryden_statistics`); a debug build ignores them (they draw ~10⁸ numbers).
 
 use nalgebra::Vector3;
 use quadctl::wind::{DrydenParams, DrydenTurbulence};
@@ -53,16 +54,28 @@ fn check_sigma(h: f64) {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "statistical: ~10^8 normal draws, run with --release"
+)]
 fn dryden_sample_sigma_within_5_percent_at_1_ms() {
     check_sigma(1e-3);
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "statistical: ~10^8 normal draws, run with --release"
+)]
 fn dryden_sample_sigma_within_5_percent_at_10_ms() {
     check_sigma(1e-2);
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "statistical: ~10^8 normal draws, run with --release"
+)]
 fn dryden_autocorrelation_of_u_at_its_time_constant_is_inverse_e() {
     let h = 1e-2;
     let g = generator(0, h);
@@ -136,6 +149,10 @@ fn fft_matches_a_direct_dft() {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "statistical: ~10^8 normal draws, run with --release"
+)]
 fn dryden_welch_spectrum_of_u_within_25_percent_over_0_05_to_2_hz() {
     // Welch: Hann-windowed segments of 8192 samples (81.92 s at 10 ms, bins of 0.0122 Hz),
     // 50 % overlap, one-sided density in (m/s)²/Hz. Φ_u(ω) is one-sided per rad/s, so the

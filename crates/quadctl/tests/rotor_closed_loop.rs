@@ -7,7 +7,8 @@
 //! The simulator does not hold a [`PlantModel`] yet, so this test drives the cascade with the
 //! same multi-rate schedule as the simulation loop (simulation.md steps 1–6). When the loop and
 //! the `circle-rotors` scenario hold the rotor plant, this test is replaced by theirs.
-//! Run in release mode (`cargo test --release --test rotor_closed_loop -- --nocapture`).
+//! Release mode only (`cargo test --release --test rotor_closed_loop -- --nocapture`); a debug
+//! build ignores it.
 
 mod common;
 
@@ -129,6 +130,10 @@ fn fly(delta: f64, seed: u64) -> Flight {
 }
 
 #[test]
+#[cfg_attr(
+    debug_assertions,
+    ignore = "six 40 s runs, ~40 s in a debug build: run with --release"
+)]
 fn paper_vehicle_on_rotors_flies_the_circle_in_light_turbulence() {
     for delta in [-0.3, 0.0, 0.3] {
         let f = fly(delta, 7);

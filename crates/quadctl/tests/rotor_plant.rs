@@ -322,3 +322,63 @@ fn bad_rotor_parameters_are_refused_with_their_keys() {
         "plant.coefficient_scale"
     );
 }
+
+#[test]
+fn with_aero_off_the_wind_has_no_effect() {
+    let plant = plant_of(VehiclePreset::Hummingbird, false, None);
+    let q = UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7);
+    let (v, w) = (Vector3::new(3.0, -1.0, 0.5), Vector3::new(0.4, 0.3, -0.2));
+    let speeds = Vector4::new(500.0, 480.0, 520.0, 470.0);
+    let calm = plant.wrench(&q, &v, &w, &speeds, &Vector3::zeros());
+    let windy = plant.wrench(&q, &v, &w, &speeds, &Vector3::new(15.0, -7.0, 3.0));
+    assert_eq!(calm, windy);
+    // With aero on the same wind changes the wrench.
+    let aero = plant_of(VehiclePreset::Hummingbird, true, None);
+    assert_ne!(
+        aero.wrench(&q, &v, &w, &speeds, &Vector3::zeros()),
+        aero.wrench(&q, &v, &w, &speeds, &Vector3::new(15.0, -7.0, 3.0))
+    );
+}
+
+mod properties {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
+        /// GIVEN a random bounded state, commands and wind on the Hummingbird with aero on,
+        /// WHEN one step is taken, THEN the state is finite, ‖q‖ = 1 and every rotor speed
+        /// stays between its start and the clipped command (first-order lag, no overshoot).
+        #[test]
+        fn one_step_is_finite_unit_quaternion_and_monotone_motors(
+            euler in prop::array::uniform3(-0.6..0.6f64),
+            v in prop::array::uniform3(-8.0..8.0f64),
+            w in prop::array::uniform3(-3.0..3.0f64),
+            speeds in prop::array::uniform4(0.0..1500.0f64),
+            commands in prop::array::uniform4(-200.0..1800.0f64),
+            wind in prop::array::uniform3(-10.0..10.0f64),
+        ) {
+            let plant = plant_of(VehiclePreset::Hummingbird, true, None);
+            let s = RotorState {
+                body: PlantState::from_euler(
+                    Vector3::zeros(), Vector3::from(v), Vector3::from(euler), Vector3::from(w),
+                ),
+                rotor_speeds: Vector4::from(speeds),
+            };
+            let cmd = Vector4::from(commands);
+            let next = plant.step(&s, &cmd, &Vector3::from(wind), &Wrench::default(), 1e-3);
+            prop_assert!(next.is_finite());
+            prop_assert!((next.body.attitude.coords.norm() - 1.0).abs() < 1e-15);
+            let clipped = plant.clip_commands(&cmd);
+            for i in 0..4 {
+                let (lo, hi) = if speeds[i] <= clipped[i] {
+                    (speeds[i], clipped[i])
+                } else {
+                    (clipped[i], speeds[i])
+                };
+                prop_assert!(next.rotor_speeds[i] >= lo - 1e-9 && next.rotor_speeds[i] <= hi + 1e-9);
+            }
+        }
+    }
+}

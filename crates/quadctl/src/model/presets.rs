@@ -95,9 +95,8 @@ impl VehiclePreset {
             ),
         };
         RotorParams {
-            // The arms are positive constants, so the layout cannot fail.
-            geometry: RotorGeometry::from_layout(layout, arm)
-                .unwrap_or_else(|_| unreachable!("preset arm lengths are > 0")),
+            // The arms of the table are positive constants.
+            geometry: RotorGeometry::layout(layout, arm),
             k_eta,
             k_m,
             speed_min: 0.0,

@@ -41,6 +41,11 @@ impl RotorGeometry {
     /// `arm` not finite and > 0 (`vehicle.arm_length_m`).
     pub fn from_layout(layout: RotorLayout, arm: f64) -> Result<Self, ConfigError> {
         check::positive("vehicle.arm_length_m", arm)?;
+        Ok(Self::layout(layout, arm))
+    }
+
+    /// A named layout with an arm length the caller knows to be > 0.
+    pub(crate) fn layout(layout: RotorLayout, arm: f64) -> Self {
         let spins = [1.0, -1.0, 1.0, -1.0];
         let positions = match layout {
             RotorLayout::Plus => [
@@ -59,7 +64,7 @@ impl RotorGeometry {
                 ]
             }
         };
-        Ok(Self { positions, spins })
+        Self { positions, spins }
     }
 
     /// Explicit positions [m, body frame] and spins (each +1 or −1).

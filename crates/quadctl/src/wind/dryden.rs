@@ -431,6 +431,27 @@ mod tests {
     }
 
     #[test]
+    fn calm_air_gives_zero_turbulence_and_the_same_streams() {
+        let mut calm =
+            DrydenTurbulence::new(&DrydenParams::new(10.0, 0.0, 5), &Vector3::zeros(), 1e-3)
+                .unwrap();
+        for _ in 0..100 {
+            assert_eq!(calm.next_velocity(), Vector3::zeros());
+        }
+        // Turbulence scales linearly with W20 for one seed (σ ∝ W20, the same draws).
+        let mut a =
+            DrydenTurbulence::new(&DrydenParams::new(10.0, 7.7, 5), &Vector3::zeros(), 1e-3)
+                .unwrap();
+        let mut b =
+            DrydenTurbulence::new(&DrydenParams::new(10.0, 15.4, 5), &Vector3::zeros(), 1e-3)
+                .unwrap();
+        for _ in 0..100 {
+            let (x, y) = (a.next_components(), b.next_components());
+            assert!((y - 2.0 * x).amax() < 1e-12 * y.amax().max(1.0));
+        }
+    }
+
+    #[test]
     fn axes_follow_the_mean_wind() {
         let [u, v, w] = turbulence_axes(&Vector3::new(0.0, 3.0, 1.0));
         assert_eq!(u, Vector3::y());

@@ -16,6 +16,7 @@
 //!
 //! ## Layout
 //! - [`model`]: kinematics, design model, plant, actuator, disturbances, parameters;
+//! - [`wind`]: mean wind, wind gusts and Dryden turbulence (S28–S29);
 //! - [`integrate`]: one RK4 step;
 //! - [`control`]: the controllers (attitude-reference filter, nonlinear H∞);
 //! - [`docs`]: the documentation pages (models, control laws, simulation, metrics, file formats);
@@ -44,5 +45,6 @@ pub mod path;
 pub mod qp;
 pub mod scenario;
 pub mod sim;
+pub mod wind;
 
 pub use error::{ConfigError, ControlError, Rule};

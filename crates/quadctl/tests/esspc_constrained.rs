@@ -32,6 +32,8 @@ struct Log {
     /// Largest excess of the QP thrust over its limits [N] and of ‖ū‖ over sin(tilt_max).
     thrust_excess: f64,
     tilt_excess: f64,
+    /// Largest |U1 sent − U1 of the QP| [N]: what the (S19) clamp changed.
+    clamp_change: f64,
     /// Largest KKT residual of the flown controller's QPs, re-solved by a fresh active-set
     /// solver and checked by `qp::kkt`.
     kkt: f64,
@@ -72,6 +74,7 @@ impl PositionController for Pair {
             let excess = (p.thrust - l.thrust_max).max(l.thrust_min - p.thrust);
             log.thrust_excess = log.thrust_excess.max(excess);
             log.tilt_excess = log.tilt_excess.max(p.u_bar.norm() - l.tilt_max.sin());
+            log.clamp_change = log.clamp_change.max((a.thrust - p.thrust).abs());
         }
         if let Some(snapshots) = self.flown.qp_snapshots() {
             for snap in snapshots {
@@ -224,6 +227,66 @@ fn warm_start_gives_the_same_commands_in_fewer_iterations() {
         "x–y: warm {:?} vs cold {:?}",
         w.xy,
         c.xy
+    );
+    eprintln!("warm {w:?}\ncold {c:?}");
+}
+
+#[test]
+fn saturation_every_qp_respects_the_limits_without_the_clamp_and_warm_start_pays() {
+    let s = common::builtin("saturation");
+    assert_eq!(s.duration_s, 30.0);
+    let settings = qp(QpSolverKind::ActiveSet);
+    let warm = esspc(&s, Some(&settings));
+    let mut cold = esspc(&s, Some(&settings));
+    cold.set_qp_warm_start(false);
+    let log = run_pair(&s, warm, cold);
+    let samples = (s.duration_s / s.timing.position_step_s).round() as usize;
+    assert!(log.updates + 1 >= samples, "{} updates", log.updates);
+    // By construction: the thrust rows hold to rounding, so the clamp changes U1 by rounding
+    // only; ū lies in the polygon inscribed in the (S19) disk, so the tilt scaling does not act
+    // (beyond rounding at a vertex).
+    assert!(
+        log.thrust_excess <= 1e-9,
+        "thrust over by {:e} N",
+        log.thrust_excess
+    );
+    assert!(
+        log.clamp_change <= 1e-9,
+        "the clamp moved U1 by {:e} N",
+        log.clamp_change
+    );
+    assert!(
+        log.tilt_excess <= 1e-12,
+        "‖ū‖ over sin(tilt_max) by {:e}",
+        log.tilt_excess
+    );
+    assert!(log.kkt <= 1e-9, "KKT residual {:e}", log.kkt);
+    assert!(log.qp_diff <= 1e-9, "warm vs cold: {:e}", log.qp_diff);
+    let (w, c) = (
+        log.flown.unwrap().qp_stats().unwrap(),
+        log.twin.unwrap().qp_stats().unwrap(),
+    );
+    // The premise: the limits bite in both loops.
+    assert!(w.height.active_fraction > 0.05, "{w:?}");
+    assert!(w.xy.active_fraction > 0.05, "{w:?}");
+    assert_eq!(
+        w.height.iteration_limit_count + w.xy.iteration_limit_count,
+        0
+    );
+    assert_eq!(w.height.infeasible_count + w.xy.infeasible_count, 0);
+    // Warm start pays: the median over the samples with an active row (the median over all
+    // samples is 0 either way: most samples have none) is lower warm than cold, in both loops.
+    assert!(
+        w.xy.iterations_median_active < c.xy.iterations_median_active,
+        "x–y: warm {:?} vs cold {:?}",
+        w.xy,
+        c.xy
+    );
+    assert!(
+        w.height.iterations_median_active < c.height.iterations_median_active,
+        "height: warm {:?} vs cold {:?}",
+        w.height,
+        c.height
     );
     eprintln!("warm {w:?}\ncold {c:?}");
 }

@@ -33,6 +33,7 @@ use crate::qp::{
     ActiveSetSolver, ClarabelSolver, QpError, QpProblem, QpSolution, QpSolver, QpStatus,
 };
 use nalgebra::Vector2;
+use std::time::Instant;
 
 /// Default number of faces of the tilt polygon (S31).
 pub const DEFAULT_TILT_FACES: usize = 8;
@@ -147,12 +148,28 @@ pub struct QpLoopStats {
     pub iterations_max: usize,
     /// Mean iterations per sample.
     pub iterations_mean: f64,
+    /// Median iterations over the samples whose solution has at least one active row (nearest
+    /// rank; 0 if there is none): where warm starting can pay, since a sample with no active
+    /// row and no guess takes 0 iterations either way.
+    pub iterations_median_active: usize,
     /// Share of samples whose solution has at least one active row.
     pub active_fraction: f64,
     /// Samples whose full set was empty (rate rows dropped and re-solved).
     pub infeasible_count: u64,
     /// Samples whose solve stopped at the iteration cap.
     pub iteration_limit_count: u64,
+    /// Wall-clock time of one sample's solve(s) [µs]: median and 99th percentile, to 1 %
+    /// (geometric centre of a logarithmic bin); not reproducible from run to run.
+    pub solve_time_us: SolveTime,
+}
+
+/// Median and 99th percentile of the measured solve times of one loop [µs].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SolveTime {
+    /// Median [µs].
+    pub median: f64,
+    /// 99th percentile [µs].
+    pub p99: f64,
 }
 
 /// QP statistics of both loops.
@@ -211,6 +228,10 @@ impl Backend {
 struct Tally {
     /// counts[i]: samples that took i iterations (the last bin collects the rest).
     counts: Vec<u64>,
+    /// The same over the samples with an active row.
+    active_counts: Vec<u64>,
+    /// Solve times, in logarithmic bins ([`TIME_BIN_START_NS`], ratio [`TIME_BIN_RATIO`]).
+    times: Vec<u64>,
     samples: u64,
     total: u64,
     active: u64,
@@ -223,6 +244,8 @@ impl Tally {
     fn new(bins: usize) -> Self {
         Self {
             counts: vec![0; bins],
+            active_counts: vec![0; bins],
+            times: vec![0; TIME_BINS],
             samples: 0,
             total: 0,
             active: 0,
@@ -233,7 +256,9 @@ impl Tally {
     }
 
     fn clear(&mut self) {
-        self.counts.iter_mut().for_each(|c| *c = 0);
+        for c in [&mut self.counts, &mut self.active_counts, &mut self.times] {
+            c.iter_mut().for_each(|c| *c = 0);
+        }
         (
             self.samples,
             self.active,
@@ -246,26 +271,33 @@ impl Tally {
     fn record(&mut self, iterations: usize, active: bool) {
         let bin = iterations.min(self.counts.len() - 1);
         self.counts[bin] += 1;
+        if active {
+            self.active_counts[bin] += 1;
+        }
         self.samples += 1;
         self.total += iterations as u64;
         self.active += u64::from(active);
         self.max = self.max.max(iterations);
     }
 
-    /// Nearest-rank percentile: the smallest count c with #(≤ c) ≥ ⌈q N⌉.
+    /// A solve time [s].
+    fn record_time(&mut self, seconds: f64) {
+        let bin = (seconds * 1e9 / TIME_BIN_START_NS).ln() / TIME_BIN_RATIO.ln();
+        // Below the first bin (or NaN) → 0; beyond the last → the last.
+        let bin = if bin >= 0.0 { bin as usize } else { 0 };
+        self.times[bin.min(TIME_BINS - 1)] += 1;
+    }
+
+    /// Nearest-rank percentile of the iterations: the smallest count c with #(≤ c) ≥ ⌈q N⌉.
     fn percentile(&self, q: f64) -> usize {
-        if self.samples == 0 {
-            return 0;
-        }
-        let rank = ((q * self.samples as f64).ceil() as u64).max(1);
-        let mut seen = 0;
-        for (i, c) in self.counts.iter().enumerate() {
-            seen += c;
-            if seen >= rank {
-                return i;
-            }
-        }
-        self.max
+        percentile_bin(&self.counts, q).map_or(0, |i| i.min(self.max))
+    }
+
+    /// The solve times' percentile [µs]: the geometric centre of the nearest-rank bin.
+    fn time_percentile(&self, q: f64) -> f64 {
+        percentile_bin(&self.times, q).map_or(0.0, |i| {
+            TIME_BIN_START_NS * TIME_BIN_RATIO.powf(i as f64 + 0.5) * 1e-3
+        })
     }
 
     fn stats(&self) -> QpLoopStats {
@@ -274,6 +306,8 @@ impl Tally {
             iterations_median: self.percentile(0.5),
             iterations_p99: self.percentile(0.99),
             iterations_max: self.max,
+            iterations_median_active: percentile_bin(&self.active_counts, 0.5)
+                .map_or(0, |i| i.min(self.max)),
             iterations_mean: if self.samples == 0 {
                 0.0
             } else {
@@ -286,8 +320,34 @@ impl Tally {
             },
             infeasible_count: self.infeasible,
             iteration_limit_count: self.limit,
+            solve_time_us: SolveTime {
+                median: self.time_percentile(0.5),
+                p99: self.time_percentile(0.99),
+            },
         }
     }
+}
+
+/// Lower edge of the first solve-time bin [ns].
+const TIME_BIN_START_NS: f64 = 10.0;
+/// Ratio of consecutive solve-time bin edges (a bin's centre is within 1 % of its contents).
+const TIME_BIN_RATIO: f64 = 1.02;
+/// Solve-time bins: 10 ns to about 1 s.
+const TIME_BINS: usize = 932;
+
+/// Nearest-rank percentile of a histogram: the first bin i with #(bins ≤ i) ≥ ⌈q N⌉; `None`
+/// for an empty histogram.
+fn percentile_bin(counts: &[u64], q: f64) -> Option<usize> {
+    let n: u64 = counts.iter().sum();
+    if n == 0 {
+        return None;
+    }
+    let rank = ((q * n as f64).ceil() as u64).max(1);
+    let mut seen = 0;
+    counts.iter().position(|c| {
+        seen += c;
+        seen >= rank
+    })
 }
 
 /// The QP of one loop: problem, solver, warm start and tally. Rows: `moves × per_move` magnitude
@@ -363,6 +423,7 @@ impl LoopQp {
         self.problem
             .set_rows(all)
             .map_err(|e| qp_error(e, controller))?;
+        let started = Instant::now();
         let first = self
             .solver
             .solve(&self.problem, &self.warm)
@@ -380,6 +441,7 @@ impl LoopQp {
             status = again.status();
             iterations += again.iterations();
         }
+        self.tally.record_time(started.elapsed().as_secs_f64());
         match status {
             QpStatus::Optimal => {}
             QpStatus::IterationLimit => self.tally.limit += 1,
@@ -692,6 +754,8 @@ mod tests {
         );
         assert!((s.active_fraction - 0.6).abs() < 1e-15);
         assert!((s.iterations_mean - 17.0 / 5.0).abs() < 1e-15);
+        // Active samples: 2, 2, 9 → median 2.
+        assert_eq!(s.iterations_median_active, 2);
         t.record(40, false);
         assert_eq!(t.stats().iterations_max, 40);
         assert_eq!(
@@ -701,6 +765,27 @@ mod tests {
         );
         t.clear();
         assert_eq!(t.stats(), QpLoopStats::default());
+    }
+
+    #[test]
+    fn solve_time_percentiles_are_within_one_percent() {
+        let mut t = Tally::new(4);
+        // 98 solves of 3 µs, one of 10 µs, one of 2 ms: median 3 µs, p99 (rank 99) 10 µs.
+        for _ in 0..98 {
+            t.record_time(3e-6);
+        }
+        t.record_time(10e-6);
+        t.record_time(2e-3);
+        let s = t.stats().solve_time_us;
+        assert!((s.median / 3.0 - 1.0).abs() < 0.01, "{s:?}");
+        assert!((s.p99 / 10.0 - 1.0).abs() < 0.01, "{s:?}");
+        // Out of range either way lands in the end bins, never out of bounds.
+        t.record_time(0.0);
+        t.record_time(f64::NAN);
+        t.record_time(100.0);
+        assert_eq!(t.times[0], 2);
+        assert_eq!(t.times[TIME_BINS - 1], 1);
+        assert!(TIME_BIN_START_NS * TIME_BIN_RATIO.powi(TIME_BINS as i32) > 1e9);
     }
 
     #[test]

@@ -165,6 +165,7 @@ pub struct QpLoopStats {
 
 /// Median and 99th percentile of the measured solve times of one loop [µs].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SolveTime {
     /// Median [µs].
     pub median: f64,
@@ -179,6 +180,95 @@ pub struct QpStats {
     pub height: QpLoopStats,
     /// The x–y loop.
     pub xy: QpLoopStats,
+}
+
+/// The iteration counts of one loop in `metrics.json` (constrained.md §3).
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct QpIterations {
+    /// Median per sample (nearest rank).
+    pub median: usize,
+    /// 99th percentile (nearest rank).
+    pub p99: usize,
+    /// Most at one sample.
+    pub max: usize,
+    /// Median over the samples with an active row (0 if none).
+    pub median_active: usize,
+    /// Mean per sample.
+    pub mean: f64,
+}
+
+/// One loop's entry of `qp` in `metrics.json` (constrained.md §3): reproducible, no times.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct QpLoopMetrics {
+    /// QPs solved.
+    pub samples: u64,
+    /// Iterations per sample.
+    pub iterations: QpIterations,
+    /// Share of samples with at least one active row.
+    pub active_fraction: f64,
+    /// Samples whose full set was empty (rate rows dropped).
+    pub qp_infeasible_count: u64,
+    /// Samples whose solve stopped at the iteration cap.
+    pub qp_iteration_limit_count: u64,
+}
+
+/// `qp` in `metrics.json`: both loops.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct QpMetrics {
+    /// The height loop.
+    pub height: QpLoopMetrics,
+    /// The x–y loop.
+    pub xy: QpLoopMetrics,
+}
+
+/// `qp_solve_time_us` in `timing.json`: both loops' measured solve times [µs].
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct QpSolveTimes {
+    /// The height loop.
+    pub height: SolveTime,
+    /// The x–y loop.
+    pub xy: SolveTime,
+}
+
+impl QpLoopStats {
+    /// The reproducible part, as written to `metrics.json`.
+    pub fn metrics(&self) -> QpLoopMetrics {
+        QpLoopMetrics {
+            samples: self.samples,
+            iterations: QpIterations {
+                median: self.iterations_median,
+                p99: self.iterations_p99,
+                max: self.iterations_max,
+                median_active: self.iterations_median_active,
+                mean: self.iterations_mean,
+            },
+            active_fraction: self.active_fraction,
+            qp_infeasible_count: self.infeasible_count,
+            qp_iteration_limit_count: self.iteration_limit_count,
+        }
+    }
+}
+
+impl QpStats {
+    /// `qp` of `metrics.json` (reproducible bit for bit).
+    pub fn metrics(&self) -> QpMetrics {
+        QpMetrics {
+            height: self.height.metrics(),
+            xy: self.xy.metrics(),
+        }
+    }
+
+    /// `qp_solve_time_us` of `timing.json` (wall clock, not reproducible).
+    pub fn solve_times(&self) -> QpSolveTimes {
+        QpSolveTimes {
+            height: self.height.solve_time_us,
+            xy: self.xy.solve_time_us,
+        }
+    }
 }
 
 /// What the QPs of the last sample commanded, before the (S19) guard.

@@ -22,7 +22,8 @@ pub mod prediction;
 
 pub use axis::{AxisDesign, AxisMpc, Terminal};
 pub use constrained::{
-    ConstraintSettings, Constraints, QpCommand, QpLoopStats, QpSnapshot, QpSolverKind, QpStats,
+    ConstraintSettings, Constraints, QpCommand, QpIterations, QpLoopMetrics, QpLoopStats,
+    QpMetrics, QpSnapshot, QpSolveTimes, QpSolverKind, QpStats, SolveTime,
 };
 
 use constrained::Constrained;

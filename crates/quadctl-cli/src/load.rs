@@ -276,22 +276,10 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, InputError> {
     };
     let document = toml::Value::Table(doc);
     let scenario: Scenario = serde_path_to_error::deserialize(document.clone()).map_err(|e| {
-        let mut key = key_of(e.path());
-        // toml's own message; its "in `…`" suffix is dropped, the path above is exact.
-        let mut rule = e.inner().message().trim_end().to_string();
-        if let Some(field) = rule
-            .strip_prefix("missing field `")
-            .and_then(|r| r.strip_suffix('`'))
-        {
-            key = join(&key, field);
-            rule = "is required".to_string();
-        } else if rule.contains("expected string only") {
-            // A word was expected (an enum such as `kind`): say which words.
-            rule = match enum_words(&document, &key) {
-                Some(words) => format!("must be one of the words {words} (a quoted string)"),
-                None => "must be a word (a quoted string)".to_string(),
-            };
-        }
+        let key = key_of(e.path());
+        // The deserialiser's own message (the library's word enums and tagged tables word it);
+        // toml's "in `…`" suffix is dropped, the path above is exact.
+        let rule = e.inner().message().trim_end().to_string();
         if key.is_empty() {
             error(name, rule)
         } else {
@@ -342,24 +330,6 @@ fn table_shape_mismatch(
         (f, toml::Value::Table(_)) => Some((key.to_string(), f.type_str())),
         _ => None,
     }
-}
-
-/// The words an enum key accepts, found by asking serde with a word that is none of them.
-fn enum_words(document: &toml::Value, key: &str) -> Option<String> {
-    let path = parse_key_path(key)?;
-    let mut probe = document.clone();
-    let mut here = &mut probe;
-    for seg in &path {
-        here = match seg {
-            Segment::Key(k) => here.as_table_mut()?.get_mut(k)?,
-            Segment::Index(i) => here.as_array_mut()?.get_mut(*i)?,
-        };
-    }
-    *here = toml::Value::String("\u{1}".into());
-    let e = serde_path_to_error::deserialize::<_, Scenario>(probe).err()?;
-    let message = e.inner().message().to_string();
-    let words = message.split_once("expected ")?.1.trim().to_string();
-    Some(words.trim_start_matches("one of ").to_string())
 }
 
 /// `disturbance.0.value` and `disturbance[0].value` as the latter.

@@ -13,6 +13,7 @@ mod run;
 #[cfg(test)]
 mod tests {
     mod load_mutations;
+    mod wrong_kind_keys;
 }
 
 use clap::{Parser, Subcommand, ValueEnum};
@@ -155,7 +156,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
             println!(
                 "{file}: valid ({} s, controller {}, {} disturbance(s))",
                 s.duration_s,
-                s.controller.kind.name(),
+                s.controller.kind().name(),
                 s.disturbance.len()
             );
             Ok(())

@@ -137,6 +137,10 @@ enum TerminationJson {
         t_s: f64,
         detail: String,
     },
+    ControllerError {
+        t_s: f64,
+        detail: String,
+    },
 }
 
 /// `metrics.json`.
@@ -162,10 +166,14 @@ pub fn metrics_json(
             t_s: *t,
             detail: detail.clone(),
         },
+        Termination::ControllerError { t, cause } => TerminationJson::ControllerError {
+            t_s: *t,
+            detail: cause.to_string(),
+        },
     };
     let file = MetricsFile {
         scenario: &scenario.name,
-        controller: scenario.controller.kind.name(),
+        controller: scenario.controller.kind().name(),
         termination,
         metrics,
     };
@@ -241,5 +249,25 @@ mod tests {
         let mut s = String::new();
         write_number(&mut s, f64::NAN);
         assert_eq!(s, "NaN");
+    }
+
+    #[test]
+    fn a_controller_error_is_its_own_termination_in_metrics_json() {
+        let scenario = crate::load::load("circle", &[]).unwrap();
+        let termination = Termination::ControllerError {
+            t: 0.1,
+            cause: quadctl::ControlError::NotPositiveDefinite {
+                controller: "E-SSPC position",
+                what: "beta^2 H0 + R",
+            },
+        };
+        let json = metrics_json(&scenario, &termination, &Metrics::default()).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(v["termination"]["kind"], "controller_error");
+        assert_eq!(v["termination"]["t_s"], 0.1);
+        assert_eq!(
+            v["termination"]["detail"],
+            "E-SSPC position: `beta^2 H0 + R` is not positive definite"
+        );
     }
 }

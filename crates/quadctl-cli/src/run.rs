@@ -20,7 +20,7 @@ pub fn simulate(s: &Scenario) -> Result<RunOutput, Failure> {
 
 /// The default output folder of `run`.
 pub fn default_out(s: &Scenario) -> PathBuf {
-    Path::new("out").join(format!("{}-{}", s.name, s.controller.kind.name()))
+    Path::new("out").join(format!("{}-{}", s.name, s.controller.kind().name()))
 }
 
 /// The gust onsets of a scenario [s], sorted, without repeats (the figures mark them).
@@ -28,7 +28,7 @@ pub fn gust_onsets(s: &Scenario) -> Vec<f64> {
     let mut t: Vec<f64> = s
         .disturbance
         .iter()
-        .map(|d| d.start_s.unwrap_or(0.0))
+        .map(|d| d.start_s)
         .filter(|&t| t > 0.0 && t <= s.duration_s)
         .collect();
     t.sort_by(f64::total_cmp);
@@ -50,7 +50,7 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
     let m = metrics::compute(&run.trace, &run.control_times);
     output::write_run(&dir, s, &run, &m).map_err(output_failure)?;
     if plot {
-        let label = s.controller.kind.name();
+        let label = s.controller.kind().name();
         let figures = plot::run_figures(
             &plot::FigureNames::plain(""),
             &format!("{} ({label})", s.name),
@@ -70,7 +70,7 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
     println!(
         "{} with {}: {}\n  ISE  x {}  y {}  z {}  φ {}  θ {}  ψ {}\n  IADU U1 {}  τφ {}  τθ {}  τψ {}\n  files in {}",
         s.name,
-        s.controller.kind.name(),
+        s.controller.kind().name(),
         run.termination,
         n(ise.x),
         n(ise.y),

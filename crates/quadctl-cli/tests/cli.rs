@@ -249,7 +249,7 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
         (
             Some("name = \"x\"\n[path]\nkind = \"circle\"\n".into()),
             vec![],
-            "duration_s: is required",
+            "missing field `duration_s`",
         ),
         (
             None,
@@ -278,11 +278,11 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
         ),
         (None, vec!["plant=[2.0]"], "plant: must be a table, got array"),
         (None, vec!["timing=[0.002]"], "timing: must be a table"),
-        (None, vec!["controller.kind=3"], "controller.kind: must be one of the words `mpc-hinf` or `backstepping`"),
+        (None, vec!["controller.kind=3"], "controller.kind: invalid type: integer `3`, expected one of the words `mpc-hinf` or `backstepping`"),
         (None, vec!["duration_s=1e308"], "duration_s: 1e308 s is too long"),
         (None, vec!["path.period_s=1e-300"], "path: the reference (position, velocity, acceleration, yaw) is not finite"),
         (None, vec!["controller.hinf.wu=1e-200"], "controller.hinf.wu: this tuning overflows"),
-        (Some(String::new()), vec![], "name: is required"),
+        (Some(String::new()), vec![], "missing field `name`"),
         // Every rule of interfaces.md's validation list, one bad value each.
         (None, vec!["duration_s=inf"], "duration_s: must be a finite number"),
         (None, vec!["duration_s=0.0"], "duration_s: must be > 0"),
@@ -316,18 +316,18 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
         (None, vec!["simulation.log_every=0"], "simulation.log_every: must be >= 1"),
         (None, vec!["termination.max_position_error_m=0.0"], "termination.max_position_error_m: must be > 0"),
         (None, vec!["disturbance[0].channel=force_w"], "disturbance[0].channel: unknown variant `force_w`"),
-        (None, vec!["disturbance[0].kind=pulse"], "disturbance[0].end_s: is required"),
+        (None, vec!["disturbance[0].kind=pulse"], "disturbance[0]: `end_s` is required for a disturbance of kind \"pulse\""),
         (None, vec!["disturbance[0].kind=pulse", "disturbance[0].end_s=4.0"], "disturbance[0].end_s: must be > start_s"),
-        (None, vec!["disturbance[0].end_s=9.0"], "disturbance[0].end_s: is not used for a disturbance of kind \"step\""),
-        (None, vec!["disturbance[0].kind=sine", "disturbance[0].amplitude=1.0", "disturbance[0].frequency_hz=1.0"], "disturbance[0].value: is not used"),
+        (None, vec!["disturbance[0].end_s=9.0"], "disturbance[0]: `end_s` is not a key of a disturbance of kind \"step\""),
+        (None, vec!["disturbance[0].kind=sine", "disturbance[0].amplitude=1.0", "disturbance[0].frequency_hz=1.0"], "disturbance[0]: `value` is not a key of a disturbance of kind \"sine\""),
         (None, vec!["disturbance[1].kind=sine", "disturbance[1].value=-1e400"], "disturbance[1]"),
         (None, vec!["path.period_s=-40.0"], "path.period_s: must be > 0"),
-        (None, vec!["path.start_m=[0.0, 0.0, 0.0]"], "path.start_m: is not used for a path of kind \"circle\""),
-        (None, vec!["path.kind=pieces"], "path.center_m: is not used for a path of kind \"pieces\""),
+        (None, vec!["path.start_m=[0.0, 0.0, 0.0]"], "path: `start_m` is not a key of a path of kind \"circle\""),
+        (None, vec!["path.kind=pieces"], "path: `center_m` is not a key of a path of kind \"pieces\""),
         (None, vec!["name=\"\""], "name: must not be empty"),
         (file("[path]\n"), vec![], "duplicate key"),
-        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\n".into()), vec![], "path.start_m: is required"),
-        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\nstart_m = [0, 0, 1]\n[[path.piece]]\nkind = \"arc\"\nduration_s = 1.0\nsweep_rad = 1.0\n".into()), vec![], "path.piece[0].center_m: is required"),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\n".into()), vec![], "path: `start_m` is required for a path of kind \"pieces\""),
+        (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\nstart_m = [0, 0, 1]\n[[path.piece]]\nkind = \"arc\"\nduration_s = 1.0\nsweep_rad = 1.0\n".into()), vec![], "path.piece[0]: `center_m` is required for a piece of kind \"arc\""),
         (Some("name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"pieces\"\nstart_m = [0, 0, 1]\n".into()), vec![], "path.piece: a path of kind \"pieces\" needs at least one"),
     ]
 }
@@ -419,7 +419,7 @@ fn bad_set_values_name_the_key_and_the_set() {
         (&["plant=[2.0]"], "plant: must be a table"),
         (
             &["path.kind=3"],
-            "path.kind: must be one of the words `circle` or `pieces`",
+            "path.kind: invalid type: integer `3`, expected one of the words `circle` or `pieces`",
         ),
     ] {
         let mut args = vec!["validate", "circle"];

@@ -12,6 +12,7 @@
 
 use divan::{black_box, Bencher};
 use nalgebra::Vector3;
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeInput, AttitudeReference, CommandLimits, Esspc, EsspcTuning,
     HinfAttitude, HinfTuning, PositionController,
@@ -34,8 +35,7 @@ fn esspc() -> Esspc {
         &EsspcTuning::default(),
         &CommandLimits::default(),
         0.05,
-        true,
-        false,
+        IntegralAction::On,
     )
     .unwrap()
 }
@@ -77,8 +77,7 @@ fn hinf_update(b: Bencher) {
         &VehicleParams::paper(),
         &HinfTuning::default(),
         0.001,
-        true,
-        false,
+        IntegralAction::On,
     )
     .unwrap();
     let input = AttitudeInput {

@@ -4,7 +4,7 @@
 //! - A bad configuration is a [`ConfigError`]: the dotted key of the scenario file
 //!   (`controller.hinf.w1`), the rule it breaks and the offending value.
 //! - A controller that meets a non-finite number, or cannot factorise its matrix, returns a
-//!   [`ControlError`]; the simulator turns it into the `non_finite` termination.
+//!   [`ControlError`]; the simulator ends the run with the `controller_error` termination.
 //! - A divergence of the *plant* is not an error but a termination status
 //!   ([`crate::sim::Termination`]).
 
@@ -94,7 +94,8 @@ pub enum Rule {
 }
 
 /// An error met inside a controller update. The simulator stops the run with the termination
-/// reason `non_finite` when it sees one: a controller never turns a NaN into a number.
+/// [`crate::sim::Termination::ControllerError`], carrying this cause: a controller never turns a
+/// NaN into a number.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ControlError {
     /// A measurement or reference handed to the controller is NaN or infinite.
@@ -189,60 +190,6 @@ pub mod check {
         Ok(())
     }
 
-    /// The optional keys of a table whose `kind` decides which of them it takes: a key the kind
-    /// needs must be present (`is required for a piece of kind "line"`), a key it does not use
-    /// must be absent (`is not used for a piece of kind "hold"; remove it`).
-    pub struct KindKeys {
-        prefix: String,
-        context: String,
-    }
-
-    impl KindKeys {
-        /// For the table at `prefix` (e.g. `path.piece[2]`), a `what` (e.g. `a piece`) of `kind`.
-        pub fn new(prefix: &str, what: &str, kind: &str) -> Self {
-            Self {
-                prefix: prefix.to_string(),
-                context: format!("for {what} of kind \"{kind}\""),
-            }
-        }
-
-        /// The full key of `name`.
-        pub fn key(&self, name: &str) -> String {
-            format!("{}.{name}", self.prefix)
-        }
-
-        /// The value of a key this kind needs.
-        pub fn require<T>(&self, name: &str, value: Option<T>) -> Result<T, ConfigError> {
-            value.ok_or_else(|| {
-                ConfigError::new(
-                    self.key(name),
-                    Rule::Missing {
-                        context: self.context.clone(),
-                    },
-                )
-            })
-        }
-
-        /// A finite number this kind needs.
-        pub fn require_finite(&self, name: &str, value: Option<f64>) -> Result<f64, ConfigError> {
-            finite(&self.key(name), self.require(name, value)?)
-        }
-
-        /// A key this kind does not use must be absent.
-        pub fn forbid(&self, name: &str, present: bool) -> Result<(), ConfigError> {
-            if present {
-                Err(ConfigError::new(
-                    self.key(name),
-                    Rule::NotAllowed {
-                        context: self.context.clone(),
-                    },
-                ))
-            } else {
-                Ok(())
-            }
-        }
-    }
-
     /// A count in [min, max]; `max_name` says what the maximum is in the message.
     pub fn count_in(
         key: &str,
@@ -279,5 +226,129 @@ pub mod check {
             non_negative(&format!("{key}[{i}]"), *v)?;
         }
         Ok(())
+    }
+}
+
+/// `a`, `` `a` or `b` ``, `` `a`, `b` or `c` ``: a list of words as messages show it.
+pub fn word_list(words: &[&str]) -> String {
+    let quoted: Vec<String> = words.iter().map(|w| format!("`{w}`")).collect();
+    match quoted.split_last() {
+        None => String::new(),
+        Some((last, [])) => last.clone(),
+        Some((last, rest)) => format!("{} or {last}", rest.join(", ")),
+    }
+}
+
+/// A fieldless enum spelled as a word in scenario files: `WORDS`, `name()`, `from_name()`, and
+/// (with the `serde` feature) `Serialize`/`Deserialize` as that word. A value that is not a
+/// string is refused with the list of words (`expected one of the words `a` or `b``), a word
+/// that is none of them with serde's `unknown variant` message.
+macro_rules! word_enum {
+    ($ty:ident { $($variant:ident = $word:literal),+ $(,)? }) => {
+        impl $ty {
+            /// Every word, in declaration order.
+            pub const WORDS: &'static [&'static str] = &[$($word),+];
+
+            /// The word of this value in a scenario file.
+            pub fn name(self) -> &'static str {
+                match self {
+                    $($ty::$variant => $word),+
+                }
+            }
+
+            /// The value spelled `word`, if any.
+            pub fn from_name(word: &str) -> Option<Self> {
+                match word {
+                    $($word => Some($ty::$variant),)+
+                    _ => None,
+                }
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl serde::Serialize for $ty {
+            fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_str(self.name())
+            }
+        }
+
+        #[cfg(feature = "serde")]
+        impl<'de> serde::Deserialize<'de> for $ty {
+            fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                struct Word;
+                impl serde::de::Visitor<'_> for Word {
+                    type Value = $ty;
+                    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                        write!(
+                            f,
+                            "one of the words {} (a quoted string)",
+                            $crate::error::word_list($ty::WORDS)
+                        )
+                    }
+                    fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<$ty, E> {
+                        $ty::from_name(v).ok_or_else(|| E::unknown_variant(v, $ty::WORDS))
+                    }
+                }
+                d.deserialize_str(Word)
+            }
+        }
+    };
+}
+pub(crate) use word_enum;
+
+/// A parameter of a library constructor that breaks a rule, in the constructor's own terms
+/// (`name` is the parameter's name, e.g. `w1` or `horizon`): the library's numerics do not know
+/// the scenario file. The scenario layer turns it into a [`ConfigError`] with the dotted key
+/// (`controller.hinf.w1`) by [`ParamError::at`].
+#[derive(Debug, Clone, PartialEq, Error)]
+#[error("{name}: {rule}")]
+pub struct ParamError {
+    /// The parameter's name, e.g. `w1`, `horizon`, `q[2]`.
+    pub name: String,
+    /// The offending value, when it is a number.
+    pub value: Option<f64>,
+    /// The rule broken, with the offending value inside.
+    pub rule: Rule,
+}
+
+impl ParamError {
+    /// A new error for parameter `name`; the value is taken from `rule` when it holds one.
+    pub fn new(name: impl Into<String>, rule: Rule) -> Self {
+        let value = match &rule {
+            Rule::NotFinite { value }
+            | Rule::NotPositive { value }
+            | Rule::Negative { value }
+            | Rule::OutOfRange { value, .. }
+            | Rule::NotOnGrid { value, .. }
+            | Rule::TooManySteps { value, .. } => Some(*value),
+            Rule::TooSmall { value, .. } | Rule::TooLarge { value, .. } => Some(*value as f64),
+            _ => None,
+        };
+        Self {
+            name: name.into(),
+            value,
+            rule,
+        }
+    }
+
+    /// The [`ConfigError`] of this parameter at the key `key(name)`, e.g.
+    /// `e.at(|n| format!("controller.hinf.{n}"))`.
+    pub fn at(self, key: impl FnOnce(&str) -> String) -> ConfigError {
+        ConfigError::new(key(&self.name), self.rule)
+    }
+
+    /// The same error with its name prefixed: `height` + `horizon` → `height.horizon`.
+    pub fn within(self, prefix: &str) -> Self {
+        Self {
+            name: format!("{prefix}.{}", self.name),
+            ..self
+        }
+    }
+}
+
+impl From<ConfigError> for ParamError {
+    /// A [`ConfigError`] met while checking a parameter, with its key as the name.
+    fn from(e: ConfigError) -> Self {
+        Self::new(e.key, e.rule)
     }
 }

@@ -3,6 +3,7 @@
 //! integral action, inertia uncertainty, actuator clamps.
 
 use nalgebra::Vector3;
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeFilter, Cascade, FilterKind, HinfAttitude, HinfTuning, PositionCommand,
     PositionController,
@@ -67,8 +68,7 @@ fn fly(case: Case) -> RunOutput {
         &vehicle,
         &HinfTuning::default(),
         h,
-        case.integral_action,
-        false,
+        IntegralAction::new(case.integral_action, false),
     )
     .unwrap();
     let command = PositionCommand {
@@ -92,11 +92,11 @@ fn fly(case: Case) -> RunOutput {
         actuator: ActuatorLimits::default(),
         disturbances,
         path: Box::new(Stay),
-        controller: Cascade::new(
+        controller: Box::new(Cascade::new(
             Box::new(FixedCommand(command)),
             AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, h).unwrap(),
             Box::new(attitude),
-        ),
+        )),
         initial: PlantState::from_euler(
             Vector3::zeros(),
             Vector3::zeros(),

@@ -5,6 +5,7 @@ mod common;
 use common::*;
 use nalgebra::{Matrix3, Vector3};
 use proptest::prelude::*;
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, FilterKind, HinfAttitude,
     HinfGains, HinfTuning,
@@ -17,7 +18,7 @@ const REL_TOL: f64 = 1e-9;
 #[test]
 fn hinf_gains_at_hover_equal_control_md() {
     let v = VehicleParams::paper();
-    let gains = HinfGains::new(&HinfTuning::default(), true).unwrap();
+    let gains = HinfGains::new(&HinfTuning::default(), IntegralAction::On).unwrap();
     let terms = v
         .rotational_model()
         .terms(&EulerTrig::new(&Vector3::zeros()), &Vector3::zeros());
@@ -91,7 +92,7 @@ proptest! {
     #[test]
     fn hinf_law_equals_k_form(x in state()) {
         let v = VehicleParams::paper();
-        let gains = HinfGains::new(&HinfTuning::default(), true).unwrap();
+        let gains = HinfGains::new(&HinfTuning::default(), IntegralAction::On).unwrap();
         let eta = Vector3::new(x[0], x[1], 3.0 * x[2]);
         let eta_dot = Vector3::new(x[3], x[4], x[5]) * 3.0;
         let reference = AttitudeReference {
@@ -129,7 +130,8 @@ fn hinf_law_matches_reference_vectors() {
     let cases = h["cases"].as_array().unwrap();
     assert!(!cases.is_empty());
     for (n, c) in cases.iter().enumerate() {
-        let mut ctl = HinfAttitude::new(&vehicle, &tuning, f(&h["h_att_s"]), true, false).unwrap();
+        let mut ctl =
+            HinfAttitude::new(&vehicle, &tuning, f(&h["h_att_s"]), IntegralAction::On).unwrap();
         ctl.set_integral(vec3(&c["sigma"]));
         let input = AttitudeInput {
             eta: vec3(&c["eta"]),
@@ -217,7 +219,7 @@ fn filter_none_passes_the_command_through() {
 #[test]
 fn hinf_refuses_non_finite_input_and_bad_tuning() {
     let v = VehicleParams::paper();
-    let mut ctl = HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, false).unwrap();
+    let mut ctl = HinfAttitude::new(&v, &HinfTuning::default(), 0.001, IntegralAction::On).unwrap();
     let mut input = AttitudeInput {
         eta: Vector3::new(f64::NAN, 0.0, 0.0),
         eta_dot: Vector3::zeros(),
@@ -238,7 +240,7 @@ fn hinf_refuses_non_finite_input_and_bad_tuning() {
         ..HinfTuning::default()
     };
     assert_eq!(
-        HinfGains::new(&bad, true).unwrap_err().key,
-        "controller.hinf.w1"
+        HinfGains::new(&bad, IntegralAction::On).unwrap_err().name,
+        "w1"
     );
 }

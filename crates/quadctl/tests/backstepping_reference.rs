@@ -7,6 +7,7 @@ use nalgebra::Vector3;
 use quadctl::control::backstepping::{
     gain_match, AxisGains, BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeInput, AttitudeReference, CommandLimits, Esspc, EsspcTuning,
     HinfAttitude, HinfGains, HinfTuning, PositionController,
@@ -32,7 +33,8 @@ fn attitude_law_matches_reference_vectors() {
     assert!(!cases.is_empty());
     for (n, c) in cases.iter().enumerate() {
         let mut ctl =
-            BacksteppingAttitude::new(&VehicleParams::paper(), &gains, 0.001, true, false).unwrap();
+            BacksteppingAttitude::new(&VehicleParams::paper(), &gains, 0.001, IntegralAction::On)
+                .unwrap();
         ctl.set_integral(vec3(&c["chi"]));
         let tau = ctl
             .update(&AttitudeInput {
@@ -60,8 +62,7 @@ fn cascade_feedback() -> [[f64; 3]; 6] {
         &EsspcTuning::default(),
         &CommandLimits::default(),
         0.05,
-        true,
-        false,
+        IntegralAction::On,
     )
     .unwrap();
     let kxy = esspc.x_axis().hover_gain();
@@ -69,7 +70,7 @@ fn cascade_feedback() -> [[f64; 3]; 6] {
     let terms = v
         .rotational_model()
         .terms(&EulerTrig::new(&Vector3::zeros()), &Vector3::zeros());
-    let k = HinfGains::new(&HinfTuning::default(), true)
+    let k = HinfGains::new(&HinfTuning::default(), IntegralAction::On)
         .unwrap()
         .feedback_matrices(&terms)
         .unwrap();
@@ -145,12 +146,17 @@ fn backstepping_position_feedback_equals_the_e_sspc_at_hover_term_by_term() {
                 &BacksteppingGains::default(),
                 &limits,
                 0.05,
-                true,
-                false,
+                IntegralAction::On,
             )
             .unwrap();
-            let mut mpc =
-                Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
+            let mut mpc = Esspc::new(
+                &v,
+                &EsspcTuning::default(),
+                &limits,
+                0.05,
+                IntegralAction::On,
+            )
+            .unwrap();
             let mut m = level;
             let mut sigma = Vector3::zeros();
             match term {
@@ -191,11 +197,15 @@ fn backstepping_attitude_feedback_equals_the_hinf_law_at_hover_term_by_term() {
     let d = 1e-3;
     for axis in 0..3 {
         for term in 0..3 {
-            let mut bs =
-                BacksteppingAttitude::new(&v, &BacksteppingGains::default(), 0.001, true, false)
-                    .unwrap();
+            let mut bs = BacksteppingAttitude::new(
+                &v,
+                &BacksteppingGains::default(),
+                0.001,
+                IntegralAction::On,
+            )
+            .unwrap();
             let mut hinf =
-                HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, false).unwrap();
+                HinfAttitude::new(&v, &HinfTuning::default(), 0.001, IntegralAction::On).unwrap();
             // η̇ = 0 (no Coriolis or coupling terms): the rate error comes from the reference.
             let mut reference = AttitudeReference::constant(Vector3::zeros());
             let mut chi = Vector3::zeros();
@@ -229,8 +239,13 @@ fn backstepping_attitude_feedback_equals_the_hinf_law_at_hover_term_by_term() {
 #[test]
 fn integral_action_off_sets_lambda_to_zero_and_bad_gains_are_rejected() {
     let v = VehicleParams::paper();
-    let mut att =
-        BacksteppingAttitude::new(&v, &BacksteppingGains::default(), 0.001, false, false).unwrap();
+    let mut att = BacksteppingAttitude::new(
+        &v,
+        &BacksteppingGains::default(),
+        0.001,
+        IntegralAction::Off,
+    )
+    .unwrap();
     let input = AttitudeInput {
         eta: Vector3::new(0.1, 0.0, 0.0),
         eta_dot: Vector3::zeros(),
@@ -243,6 +258,6 @@ fn integral_action_off_sets_lambda_to_zero_and_bad_gains_are_rejected() {
         theta: [0.0, 1.0, 1.0],
         ..BacksteppingGains::default()
     };
-    let e = BacksteppingAttitude::new(&v, &bad, 0.001, true, false).unwrap_err();
+    let e = BacksteppingAttitude::new(&v, &bad, 0.001, IntegralAction::On).unwrap_err();
     assert_eq!(e.key, "controller.backstepping.theta[0]");
 }

@@ -2,6 +2,7 @@
 
 mod common;
 
+use quadctl::path::{CircleConfig, PathConfig};
 use quadctl::scenario::ControllerKind;
 use quadctl::sim::RunOutput;
 
@@ -15,7 +16,7 @@ fn circle(scale: f64, integral: bool, kind: ControllerKind) -> RunOutput {
     s.plant.mass_scale = scale;
     s.plant.inertia_scale = scale;
     s.controller.integral_action = integral;
-    s.controller.kind = kind;
+    s.controller.set_kind(kind);
     let out = s.build().unwrap().run();
     assert!(out.termination.is_completed(), "{}", out.termination);
     out
@@ -88,12 +89,15 @@ fn backstepping_tracks_the_circle_with_null_steady_error() {
 /// radius 0 with no height change is a hover reference.
 fn hover(kind: ControllerKind) -> quadctl::scenario::Scenario {
     let mut s = common::builtin("circle");
-    s.path.radius_m = Some(0.0);
-    s.path.z_amplitude_m = Some(0.0);
-    s.path.z_mean_m = Some(1.0);
+    s.path = PathConfig::Circle(CircleConfig {
+        radius_m: 0.0,
+        z_amplitude_m: 0.0,
+        z_mean_m: 1.0,
+        ..CircleConfig::default()
+    });
     s.initial.position_m = [0.0, 0.0, 1.0];
     s.initial.euler_rad = [0.0, 0.0, 0.0];
-    s.controller.kind = kind;
+    s.controller.set_kind(kind);
     s
 }
 

@@ -10,6 +10,7 @@ use quadctl::control::esspc::prediction::prediction_matrices;
 use quadctl::control::esspc::{AxisDesign, AxisMpc, Esspc, EsspcTuning, Terminal};
 use quadctl::control::inversion::tilt_command;
 use quadctl::control::CommandLimits;
+use quadctl::control::IntegralAction;
 use quadctl::model::VehicleParams;
 
 const DT: f64 = 0.05;
@@ -24,8 +25,7 @@ fn esspc(terminal: Terminal, integral: bool) -> Esspc {
         &tuning,
         &CommandLimits::default(),
         DT,
-        integral,
-        false,
+        IntegralAction::new(integral, false),
     )
     .unwrap()
 }
@@ -327,13 +327,13 @@ fn bad_tunings_are_rejected_with_their_keys() {
     let limits = CommandLimits::default();
     let mut t = EsspcTuning::default();
     t.xy.control_horizon = 11;
-    let e = Esspc::new(&v, &t, &limits, DT, true, false).unwrap_err();
+    let e = Esspc::new(&v, &t, &limits, DT, IntegralAction::On).unwrap_err();
     assert_eq!(e.key, "controller.esspc.xy.control_horizon");
     let mut t = EsspcTuning::default();
     t.height.horizon = 0;
     t.height.control_horizon = 0;
     assert_eq!(
-        Esspc::new(&v, &t, &limits, DT, true, false)
+        Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
             .key,
         "controller.esspc.height.horizon"
@@ -341,7 +341,7 @@ fn bad_tunings_are_rejected_with_their_keys() {
     let mut t = EsspcTuning::default();
     t.height.r = 0.0;
     assert_eq!(
-        Esspc::new(&v, &t, &limits, DT, true, false)
+        Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
             .key,
         "controller.esspc.height.r"
@@ -349,7 +349,7 @@ fn bad_tunings_are_rejected_with_their_keys() {
     let mut t = EsspcTuning::default();
     t.xy.q[1] = -1.0;
     assert_eq!(
-        Esspc::new(&v, &t, &limits, DT, true, false)
+        Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
             .key,
         "controller.esspc.xy.q[1]"
@@ -358,7 +358,7 @@ fn bad_tunings_are_rejected_with_their_keys() {
     let mut t = EsspcTuning::default();
     t.height.q = [0.0, 0.0, 0.0];
     assert_eq!(
-        Esspc::new(&v, &t, &limits, DT, true, false)
+        Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
             .key,
         "controller.esspc.terminal"

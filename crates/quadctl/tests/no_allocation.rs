@@ -8,6 +8,7 @@ use nalgebra::Vector3;
 use quadctl::control::backstepping::{
     BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, CommandLimits, Esspc,
     EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionController,
@@ -60,15 +61,31 @@ fn controller_steps_allocate_nothing() {
         torque_saturated: [false; 3],
     };
 
-    let mut esspc = Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
+    let mut esspc = Esspc::new(
+        &v,
+        &EsspcTuning::default(),
+        &limits,
+        0.05,
+        IntegralAction::On,
+    )
+    .unwrap();
     // Unequal x and y tunings: two separate factorisations, also allocation-free.
     let mut tuning = EsspcTuning::default();
     tuning.xy.q[3] = 30.0;
-    let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, true, false).unwrap();
-    let mut hinf = HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, true).unwrap();
+    let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, IntegralAction::On).unwrap();
+    let mut hinf = HinfAttitude::new(
+        &v,
+        &HinfTuning::default(),
+        0.001,
+        IntegralAction::OnWithAntiWindup,
+    )
+    .unwrap();
     let gains = BacksteppingGains::default();
-    let mut bs_pos = BacksteppingPosition::new(&v, &gains, &limits, 0.05, true, true).unwrap();
-    let mut bs_att = BacksteppingAttitude::new(&v, &gains, 0.001, true, true).unwrap();
+    let mut bs_pos =
+        BacksteppingPosition::new(&v, &gains, &limits, 0.05, IntegralAction::OnWithAntiWindup)
+            .unwrap();
+    let mut bs_att =
+        BacksteppingAttitude::new(&v, &gains, 0.001, IntegralAction::OnWithAntiWindup).unwrap();
     let mut filter = AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap();
     let plant = Plant::new(PlantParams::new(&v, 1.0, 1.0, [2e-4, 4e-4, 3e-4]).unwrap());
     let state = PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot);

@@ -2,52 +2,59 @@
 //! joins of the `stretches` pieces where scenarios.md puts them.
 
 use nalgebra::Vector3;
-use quadctl::path::{Circle, Path, PieceConfig, PieceKind, Pieces};
+use quadctl::path::{Circle, Path, PieceConfig, PieceShape, Pieces};
 use std::f64::consts::PI;
 
 const H: f64 = 0.001;
 
-fn piece(kind: PieceKind, duration_s: f64) -> PieceConfig {
-    PieceConfig {
-        kind,
-        duration_s,
-        to_m: None,
-        center_m: None,
-        sweep_rad: None,
-        yaw_rad: None,
-    }
+fn piece(shape: PieceShape, duration_s: f64) -> PieceConfig {
+    PieceConfig::new(shape, duration_s)
 }
 
 /// The `stretches` path of scenarios.md.
 fn stretches() -> Pieces {
     let mut p = vec![
-        piece(PieceKind::Hold, 5.0),
+        piece(PieceShape::Hold, 5.0),
+        piece(
+            PieceShape::Line {
+                to_m: [0.5, 0.0, 2.5],
+            },
+            7.0,
+        ),
+        piece(
+            PieceShape::Line {
+                to_m: [2.5, 1.0, 2.5],
+            },
+            10.0,
+        ),
+        piece(
+            PieceShape::Arc {
+                center_m: [2.5, 2.0],
+                sweep_rad: PI,
+            },
+            10.0,
+        ),
+        piece(
+            PieceShape::Step {
+                to_m: [1.5, 3.0, 2.5],
+            },
+            8.0,
+        ),
         PieceConfig {
-            to_m: Some([0.5, 0.0, 2.5]),
-            ..piece(PieceKind::Line, 7.0)
-        },
-        PieceConfig {
-            to_m: Some([2.5, 1.0, 2.5]),
-            ..piece(PieceKind::Line, 10.0)
-        },
-        PieceConfig {
-            center_m: Some([2.5, 2.0]),
-            sweep_rad: Some(PI),
-            ..piece(PieceKind::Arc, 10.0)
-        },
-        PieceConfig {
-            to_m: Some([1.5, 3.0, 2.5]),
-            ..piece(PieceKind::Step, 8.0)
-        },
-        PieceConfig {
-            to_m: Some([0.5, 1.0, 1.5]),
             yaw_rad: Some(PI / 4.0),
-            ..piece(PieceKind::Smooth, 10.0)
+            ..piece(
+                PieceShape::Smooth {
+                    to_m: [0.5, 1.0, 1.5],
+                },
+                10.0,
+            )
         },
-        PieceConfig {
-            to_m: Some([0.5, 1.0, 1.0]),
-            ..piece(PieceKind::Step, 10.0)
-        },
+        piece(
+            PieceShape::Step {
+                to_m: [0.5, 1.0, 1.0],
+            },
+            10.0,
+        ),
     ];
     p.shrink_to_fit();
     Pieces::new(Vector3::new(0.5, 0.0, 1.0), 0.0, &p, H).unwrap()
@@ -149,10 +156,12 @@ fn the_path_holds_its_end_after_the_last_piece() {
     let p = Pieces::new(
         Vector3::zeros(),
         0.0,
-        &[PieceConfig {
-            to_m: Some([1.0, 0.0, 0.0]),
-            ..piece(PieceKind::Line, 1.0)
-        }],
+        &[piece(
+            PieceShape::Line {
+                to_m: [1.0, 0.0, 0.0],
+            },
+            1.0,
+        )],
         H,
     )
     .unwrap();
@@ -167,35 +176,33 @@ fn the_path_holds_its_end_after_the_last_piece() {
 fn bad_pieces_are_rejected_with_their_keys() {
     let start = Vector3::new(0.5, 0.0, 1.0);
     let err = |pieces: &[PieceConfig]| Pieces::new(start, 0.0, pieces, H).unwrap_err().key;
-    assert_eq!(err(&[piece(PieceKind::Line, 1.0)]), "path.piece[0].to_m");
+    // A key missing or foreign to a piece's kind cannot be written here (the types hold only
+    // the keys of their kind); reading a file refuses it (the CLI's tests).
     assert_eq!(
-        err(&[piece(PieceKind::Hold, 1.0), piece(PieceKind::Hold, 0.0)]),
+        err(&[piece(PieceShape::Hold, 1.0), piece(PieceShape::Hold, 0.0)]),
         "path.piece[1].duration_s"
     );
     assert_eq!(
-        err(&[piece(PieceKind::Hold, 1.0005)]),
+        err(&[piece(PieceShape::Hold, 1.0005)]),
         "path.piece[0].duration_s"
     );
     assert_eq!(
-        err(&[PieceConfig {
-            to_m: Some([1.0, 0.0, 0.0]),
-            ..piece(PieceKind::Hold, 1.0)
-        }]),
-        "path.piece[0].to_m"
-    );
-    assert_eq!(
-        err(&[PieceConfig {
-            center_m: Some([0.5, 0.0]),
-            sweep_rad: Some(1.0),
-            ..piece(PieceKind::Arc, 1.0)
-        }]),
+        err(&[piece(
+            PieceShape::Arc {
+                center_m: [0.5, 0.0],
+                sweep_rad: 1.0,
+            },
+            1.0,
+        )]),
         "path.piece[0].center_m"
     );
     assert_eq!(
-        err(&[PieceConfig {
-            to_m: Some([f64::NAN, 0.0, 0.0]),
-            ..piece(PieceKind::Step, 1.0)
-        }]),
+        err(&[piece(
+            PieceShape::Step {
+                to_m: [f64::NAN, 0.0, 0.0],
+            },
+            1.0,
+        )]),
         "path.piece[0].to_m[0]"
     );
     assert_eq!(

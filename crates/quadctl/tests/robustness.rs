@@ -9,6 +9,7 @@ use proptest::prelude::*;
 use quadctl::control::backstepping::{
     BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, Cascade, CommandLimits,
     Esspc, EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionCommand, PositionController,
@@ -27,7 +28,7 @@ fn run(s: &Scenario) -> RunOutput {
 fn diverged(out: &RunOutput) -> (DivergenceReason, f64) {
     match &out.termination {
         Termination::Diverged { reason, t, .. } => (*reason, *t),
-        Termination::Completed => panic!("the run should diverge"),
+        other => panic!("the run should diverge, got {other}"),
     }
 }
 
@@ -58,7 +59,7 @@ fn an_impossible_gust_ends_the_run_by_position() {
 fn a_tilt_limit_near_half_pi_ends_the_run_by_tilt() {
     for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
         let mut s = builtin("circle");
-        s.controller.kind = kind;
+        s.controller.set_kind(kind);
         s.controller.tilt_max_rad = 1.55;
         // Far from the path: the position loop asks for the largest tilt it may.
         s.initial.position_m = [30.0, 0.0, 3.0];
@@ -95,6 +96,84 @@ fn an_overflowing_disturbance_ends_the_run_non_finite() {
     assert!(m.duration_s < t && m.ise.psi.is_finite());
 }
 
+/// A whole controller (not a cascade) that holds a level hover command and fails with a typed
+/// error at its 3rd position update: it plugs into the simulator through the trait alone.
+#[derive(Debug)]
+struct FailingController {
+    updates: u32,
+    hover_thrust: f64,
+}
+
+impl quadctl::control::Controller for FailingController {
+    fn reset(&mut self, _eta: &Vector3<f64>) {
+        self.updates = 0;
+    }
+    fn position_update(
+        &mut self,
+        _m: &Measurement,
+        r: &PathSample,
+    ) -> Result<PositionCommand, ControlError> {
+        self.updates += 1;
+        if self.updates >= 3 {
+            return Err(ControlError::NotPositiveDefinite {
+                controller: "test double",
+                what: "H",
+            });
+        }
+        Ok(PositionCommand {
+            thrust: self.hover_thrust,
+            attitude: Vector3::new(0.0, 0.0, r.yaw),
+            thrust_limited: false,
+            tilt_limited: false,
+        })
+    }
+    fn attitude_update(
+        &mut self,
+        m: &Measurement,
+        eta_c: &Vector3<f64>,
+        _saturated: [bool; 3],
+    ) -> (AttitudeReference, Result<Vector3<f64>, ControlError>) {
+        // A plain PD on the Euler angles: enough to keep the vehicle up for 0.1 s.
+        let tau = (eta_c - m.eta) * 0.05 - m.eta_dot * 0.01;
+        (AttitudeReference::constant(*eta_c), Ok(tau))
+    }
+    fn attitude_reference(&self) -> AttitudeReference {
+        AttitudeReference::constant(Vector3::zeros())
+    }
+}
+
+#[test]
+fn a_controller_error_ends_the_run_controller_error_with_its_typed_cause() {
+    let mut sim = builtin("circle").build().unwrap();
+    sim.controller = Box::new(FailingController {
+        updates: 0,
+        hover_thrust: VehicleParams::paper().hover_thrust(),
+    });
+    let out = sim.run();
+    match &out.termination {
+        Termination::ControllerError { t, cause } => {
+            // The third position update is at step 100 (t = 0.1 s): stopped there.
+            assert_eq!(*t, 0.1);
+            assert_eq!(
+                *cause,
+                ControlError::NotPositiveDefinite {
+                    controller: "test double",
+                    what: "H"
+                }
+            );
+        }
+        other => panic!("expected controller_error, got {other}"),
+    }
+    assert_eq!(out.termination.kind(), "controller_error");
+    assert!(out
+        .termination
+        .to_string()
+        .starts_with("controller_error at t = 0.1 s: test double"));
+    // Rows k = 0 … 100: the failing step is logged, with its NaN command.
+    assert_eq!(out.trace.rows.len(), 101);
+    assert!(out.trace.rows.last().unwrap().thrust_cmd.is_nan());
+}
+
 /// A position controller that returns NaN from its 3rd update on (a test double).
 struct BrokenAfter(u32);
 
@@ -117,11 +196,11 @@ fn a_nan_command_stops_the_run_non_finite_at_that_step_with_its_row() {
     let s = builtin("circle");
     let mut sim = s.build().unwrap();
     let v = VehicleParams::paper();
-    sim.controller = Cascade::new(
+    sim.controller = Box::new(Cascade::new(
         Box::new(BrokenAfter(0)),
         AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap(),
-        Box::new(HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, false).unwrap()),
-    );
+        Box::new(HinfAttitude::new(&v, &HinfTuning::default(), 0.001, IntegralAction::On).unwrap()),
+    ));
     let out = sim.run();
     let (reason, t) = diverged(&out);
     assert_eq!(reason, DivergenceReason::NonFinite);
@@ -168,10 +247,25 @@ fn controllers() -> Controllers {
     let l = CommandLimits::default();
     let g = BacksteppingGains::default();
     Controllers {
-        esspc: Esspc::new(&v, &EsspcTuning::default(), &l, 0.05, true, true).unwrap(),
-        hinf: HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, true).unwrap(),
-        bs_position: BacksteppingPosition::new(&v, &g, &l, 0.05, true, true).unwrap(),
-        bs_attitude: BacksteppingAttitude::new(&v, &g, 0.001, true, true).unwrap(),
+        esspc: Esspc::new(
+            &v,
+            &EsspcTuning::default(),
+            &l,
+            0.05,
+            IntegralAction::OnWithAntiWindup,
+        )
+        .unwrap(),
+        hinf: HinfAttitude::new(
+            &v,
+            &HinfTuning::default(),
+            0.001,
+            IntegralAction::OnWithAntiWindup,
+        )
+        .unwrap(),
+        bs_position: BacksteppingPosition::new(&v, &g, &l, 0.05, IntegralAction::OnWithAntiWindup)
+            .unwrap(),
+        bs_attitude: BacksteppingAttitude::new(&v, &g, 0.001, IntegralAction::OnWithAntiWindup)
+            .unwrap(),
     }
 }
 
@@ -284,7 +378,7 @@ fn x_step_overshoot(out: &RunOutput) -> f64 {
 fn anti_windup_cuts_the_overshoot_after_the_1_m_step() {
     for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
         let mut s = builtin("stretches");
-        s.controller.kind = kind;
+        s.controller.set_kind(kind);
         let wound = run(&s);
         s.controller.anti_windup = true;
         let guarded = run(&s);

@@ -155,7 +155,7 @@ impl Results<'_> {
     ) -> Option<&Finished> {
         self.runs.iter().find(|f| {
             f.run.group == group
-                && f.scenario.controller.kind == kind
+                && f.scenario.controller.kind() == kind
                 && f.run.scale == scale
                 && f.scenario.controller.integral_action == integral
         })
@@ -197,10 +197,12 @@ impl Results<'_> {
     /// Which backstepping gains the comparison used.
     pub fn backstepping_tuning(&self) -> String {
         match self.stretches() {
-            Some((_, b)) if b.scenario.controller.backstepping == BacksteppingGains::default() => {
+            Some((_, b))
+                if b.scenario.controller.backstepping() == Some(&BacksteppingGains::default()) =>
+            {
                 "gain-matched defaults of control.md §5 (same linear feedback at hover as the cascade)".into()
             }
-            Some((_, b)) => format!("user-set gains {:?}", b.scenario.controller.backstepping),
+            Some((_, b)) => format!("user-set gains {:?}", b.scenario.controller.backstepping()),
             None => "not run".into(),
         }
     }
@@ -359,7 +361,7 @@ impl Results<'_> {
                 name: &f.run.name,
                 group: f.run.group.name(),
                 scenario: &f.scenario.name,
-                controller: f.scenario.controller.kind.name(),
+                controller: f.scenario.controller.kind().name(),
                 mass_scale: f.scenario.plant.mass_scale,
                 inertia_scale: f.scenario.plant.inertia_scale,
                 integral_action: f.scenario.controller.integral_action,
@@ -412,7 +414,7 @@ impl Results<'_> {
                     vec![
                         format!("`{}`", f.run.name),
                         f.scenario.name.clone(),
-                        f.scenario.controller.kind.name().into(),
+                        f.scenario.controller.kind().name().into(),
                         format!(
                             "{} / {}",
                             num(f.scenario.plant.mass_scale),
@@ -434,6 +436,8 @@ impl Results<'_> {
         if let Some(f) = self.runs.first() {
             let s = &f.scenario;
             let c = &s.controller;
+            // The first run is the paper's circle with the mpc-hinf cascade.
+            let esspc = c.esspc().cloned().unwrap_or_default();
             let p = &s.plant;
             d.push(Block::Heading(
                 1,
@@ -454,22 +458,22 @@ impl Results<'_> {
                 ),
                 format!(
                     "Attitude references: a third-order reference filter, ωf = {} rad/s, gives φr, θr, ψr and their derivatives; attitude errors are measured against it.",
-                    num(c.filter.omega_rad_s)
+                    c.filter.omega_rad_s().map_or("none".to_string(), num)
                 ),
                 format!(
                     "E-SSPC terminal weight `{}`; reference thrust `{}`; horizons N2z = Nuz = {} / {}, N2xy = Nuxy = {} / {}.",
-                    match c.esspc.terminal {
+                    match esspc.terminal {
                         quadctl::control::esspc::Terminal::Dare => "dare",
                         quadctl::control::esspc::Terminal::None => "none",
                     },
-                    match c.esspc.reference_thrust {
+                    match esspc.reference_thrust {
                         quadctl::control::reference::ReferenceThrust::Paper => "paper",
                         quadctl::control::reference::ReferenceThrust::Exact => "exact",
                     },
-                    c.esspc.height.horizon,
-                    c.esspc.height.control_horizon,
-                    c.esspc.xy.horizon,
-                    c.esspc.xy.control_horizon
+                    esspc.height.horizon,
+                    esspc.height.control_horizon,
+                    esspc.xy.horizon,
+                    esspc.xy.control_horizon
                 ),
                 "Coriolis matrix: the Christoffel factorisation (the printed one is a different factorisation of the same vector).".into(),
                 format!(

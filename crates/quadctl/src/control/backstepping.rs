@@ -17,7 +17,7 @@
 //! τφ = Ixx v_φ − (Iyy − Izz) θ̇ψ̇, τθ = Iyy v_θ − (Izz − Ixx) φ̇ψ̇, τψ = Izz v_ψ − (Ixx − Iyy) φ̇θ̇,
 //! sent to the plant as generalised torques through the same actuator (S9).
 
-use super::integrator::Integrator;
+use super::integrator::{IntegralAction, Integrator};
 use super::inversion::position_command;
 use super::{
     check_position_inputs, AttitudeController, AttitudeInput, CommandLimits, PositionCommand,
@@ -187,16 +187,16 @@ impl BacksteppingPosition {
         gains: &BacksteppingGains,
         limits: &CommandLimits,
         step: f64,
-        integral_action: bool,
-        anti_windup: bool,
+        integral: IntegralAction,
     ) -> Result<Self, ConfigError> {
         vehicle.validate()?;
         limits.validate()?;
         Ok(Self {
             vehicle: *vehicle,
-            gains: gains.position(integral_action)?,
+            gains: gains.position(integral.enabled())?,
             limits: *limits,
-            chi: Integrator::new("timing.position_step_s", step, integral_action, anti_windup)?,
+            chi: Integrator::new(step, integral)
+                .map_err(|e| e.at(|_| "timing.position_step_s".into()))?,
         })
     }
 
@@ -271,19 +271,14 @@ impl BacksteppingAttitude {
         vehicle: &VehicleParams,
         gains: &BacksteppingGains,
         h_att: f64,
-        integral_action: bool,
-        anti_windup: bool,
+        integral: IntegralAction,
     ) -> Result<Self, ConfigError> {
         vehicle.validate()?;
         Ok(Self {
             inertia: vehicle.inertia,
-            gains: gains.attitude(integral_action)?,
-            chi: Integrator::new(
-                "timing.attitude_step_s",
-                h_att,
-                integral_action,
-                anti_windup,
-            )?,
+            gains: gains.attitude(integral.enabled())?,
+            chi: Integrator::new(h_att, integral)
+                .map_err(|e| e.at(|_| "timing.attitude_step_s".into()))?,
         })
     }
 

@@ -3,8 +3,8 @@
 //! cascade only holds the parts and the commands in force.
 
 use super::{
-    AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, PositionCommand,
-    PositionController,
+    AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, Controller,
+    PositionCommand, PositionController,
 };
 use crate::error::ControlError;
 use crate::model::Measurement;
@@ -39,16 +39,17 @@ impl Cascade {
             attitude,
         }
     }
+}
 
+impl Controller for Cascade {
     /// Zeroes every integrator and starts the filter at the measured attitude.
-    pub fn reset(&mut self, eta: &Vector3<f64>) {
+    fn reset(&mut self, eta: &Vector3<f64>) {
         self.position.reset();
         self.attitude.reset();
         self.filter.reset(eta);
     }
 
-    /// One outer update.
-    pub fn position_update(
+    fn position_update(
         &mut self,
         measurement: &Measurement,
         reference: &PathSample,
@@ -56,9 +57,8 @@ impl Cascade {
         self.position.update(measurement, reference)
     }
 
-    /// One inner update with the attitude command `eta_c` in force: the filter's reference at
-    /// this instant is used, then the filter advances (S20). Returns (reference used, τηa).
-    pub fn attitude_update(
+    /// The filter's reference at this instant is used, then the filter advances (S20).
+    fn attitude_update(
         &mut self,
         measurement: &Measurement,
         eta_c: &Vector3<f64>,
@@ -74,8 +74,8 @@ impl Cascade {
         (reference, self.attitude.update(&input))
     }
 
-    /// The filter's current state (the reference of the next inner update).
-    pub fn filter_state(&self) -> AttitudeReference {
+    /// The filter's current state.
+    fn attitude_reference(&self) -> AttitudeReference {
         self.filter.current()
     }
 }

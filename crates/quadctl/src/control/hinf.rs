@@ -17,9 +17,9 @@
 //! Without integral action ω3 = 0 and σ ≡ 0 (a = ω2/ω1, b = 0).
 
 use super::filter::AttitudeReference;
-use super::integrator::Integrator;
+use super::integrator::{IntegralAction, Integrator};
 use super::{AttitudeController, AttitudeInput};
-use crate::error::{check, ConfigError, ControlError};
+use crate::error::{check, ConfigError, ControlError, ParamError};
 use crate::model::kinematics::{attitude_error, EulerTrig};
 use crate::model::{RotationalModel, RotationalTerms, VehicleParams};
 use nalgebra::{Matrix3, Vector3};
@@ -76,13 +76,17 @@ pub struct FeedbackMatrices {
 }
 
 impl HinfGains {
-    /// Gains of `tuning`; `integral_action = false` sets ω3 = 0 (then b = 0).
-    pub fn new(tuning: &HinfTuning, integral_action: bool) -> Result<Self, ConfigError> {
-        let w1 = check::positive("controller.hinf.w1", tuning.w1)?;
-        let w2 = check::positive("controller.hinf.w2", tuning.w2)?;
-        let w3 = check::non_negative("controller.hinf.w3", tuning.w3)?;
-        let wu = check::positive("controller.hinf.wu", tuning.wu)?;
-        let w3 = if integral_action { w3 } else { 0.0 };
+    /// Gains of `tuning`; without integral action ω3 = 0 (then b = 0).
+    ///
+    /// # Errors
+    /// A weight that is not finite, ω1, ω2, ωu not > 0, ω3 < 0, or a tuning whose gains
+    /// overflow; the parameter is named `w1`, `w2`, `w3` or `wu`.
+    pub fn new(tuning: &HinfTuning, integral: IntegralAction) -> Result<Self, ParamError> {
+        let w1 = check::positive("w1", tuning.w1)?;
+        let w2 = check::positive("w2", tuning.w2)?;
+        let w3 = check::non_negative("w3", tuning.w3)?;
+        let wu = check::positive("wu", tuning.wu)?;
+        let w3 = if integral.enabled() { w3 } else { 0.0 };
         let gains = Self {
             a: (w2 * w2 + 2.0 * w1 * w3).sqrt() / w1,
             b: w3 / w1,
@@ -90,14 +94,10 @@ impl HinfGains {
         };
         // Extreme tunings (ω1 = 1e-300, ωu = 1e-200) overflow the gains: refuse them here
         // rather than fly a NaN.
-        for (key, v) in [
-            ("controller.hinf.w1", gains.a),
-            ("controller.hinf.w1", gains.b),
-            ("controller.hinf.wu", gains.wu_inv2),
-        ] {
+        for (name, v) in [("w1", gains.a), ("w1", gains.b), ("wu", gains.wu_inv2)] {
             if !v.is_finite() {
-                return Err(ConfigError::new(
-                    key,
+                return Err(ParamError::new(
+                    name,
                     crate::error::Rule::Other(
                         "this tuning overflows the gains a, b or 1/wu^2 of (S21)".into(),
                     ),
@@ -150,23 +150,23 @@ pub struct HinfAttitude {
 
 impl HinfAttitude {
     /// A controller for the design `vehicle`, updated every `h_att` [s].
+    ///
+    /// # Errors
+    /// A bad vehicle (its own key), a bad tuning (`controller.hinf.*`), `h_att` not > 0
+    /// (`timing.attitude_step_s`).
     pub fn new(
         vehicle: &VehicleParams,
         tuning: &HinfTuning,
         h_att: f64,
-        integral_action: bool,
-        anti_windup: bool,
+        integral: IntegralAction,
     ) -> Result<Self, ConfigError> {
         vehicle.validate()?;
         Ok(Self {
-            gains: HinfGains::new(tuning, integral_action)?,
+            gains: HinfGains::new(tuning, integral)
+                .map_err(|e| e.at(|n| format!("controller.hinf.{n}")))?,
             model: vehicle.rotational_model(),
-            sigma: Integrator::new(
-                "timing.attitude_step_s",
-                h_att,
-                integral_action,
-                anti_windup,
-            )?,
+            sigma: Integrator::new(h_att, integral)
+                .map_err(|e| e.at(|_| "timing.attitude_step_s".into()))?,
         })
     }
 

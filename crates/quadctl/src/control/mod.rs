@@ -30,6 +30,7 @@ pub use cascade::Cascade;
 pub use esspc::{Esspc, EsspcTuning};
 pub use filter::{AttitudeFilter, AttitudeReference, FilterKind};
 pub use hinf::{HinfAttitude, HinfGains, HinfTuning};
+pub use integrator::IntegralAction;
 
 use crate::error::{check, ConfigError, ControlError, Rule};
 use crate::model::Measurement;
@@ -196,4 +197,38 @@ pub trait AttitudeController: Send {
     fn reset(&mut self);
     /// One update: the torque for this instant, then the integrators advanced by h_att.
     fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError>;
+}
+
+/// A whole flight controller as the simulator drives it: a position update at Δt and an
+/// attitude update at h_att (the cascade of the paper's Fig. 2 is one: [`Cascade`]). A new
+/// controller (for example a geometric one on SE(3)) implements this and flies in the simulator
+/// unchanged.
+pub trait Controller: Send + std::fmt::Debug {
+    /// Zeroes the controller's state before a run; `eta` [rad] is the measured attitude (the
+    /// attitude reference starts there).
+    fn reset(&mut self, eta: &Vector3<f64>);
+
+    /// One outer update at Δt: thrust and attitude command for this instant.
+    ///
+    /// # Errors
+    /// A [`ControlError`] when an input or a computed value is not finite, or a matrix cannot
+    /// be factorised; the simulator then ends the run `controller_error`.
+    fn position_update(
+        &mut self,
+        measurement: &Measurement,
+        reference: &PathSample,
+    ) -> Result<PositionCommand, ControlError>;
+
+    /// One inner update at h_att with the attitude command `eta_c` [rad] in force and the body
+    /// torques the actuator clamped on the previous plant step: the attitude reference used
+    /// (logged) and the generalised torque τηa [N·m], or the error that ends the run.
+    fn attitude_update(
+        &mut self,
+        measurement: &Measurement,
+        eta_c: &Vector3<f64>,
+        torque_saturated: [bool; 3],
+    ) -> (AttitudeReference, Result<Vector3<f64>, ControlError>);
+
+    /// The attitude reference of the next inner update (logged on rows without one).
+    fn attitude_reference(&self) -> AttitudeReference;
 }

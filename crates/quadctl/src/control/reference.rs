@@ -18,8 +18,6 @@ use crate::path::PathSample;
 
 /// `controller.esspc.reference_thrust`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum ReferenceThrust {
     /// U1r = m (z̈r + g) (paper (32)).
     #[default]
@@ -27,6 +25,10 @@ pub enum ReferenceThrust {
     /// U1r = m ‖[ẍr, ÿr, z̈r + g]‖.
     Exact,
 }
+crate::error::word_enum!(ReferenceThrust {
+    Paper = "paper",
+    Exact = "exact",
+});
 
 /// The virtual vehicle's inputs at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]

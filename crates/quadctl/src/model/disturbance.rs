@@ -8,8 +8,6 @@ use nalgebra::Vector3;
 
 /// One of the six disturbance channels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Channel {
     /// Force along inertial x, Ax [N].
     ForceX,
@@ -24,6 +22,14 @@ pub enum Channel {
     /// Torque about body z, Ar [N·m].
     TorqueZ,
 }
+crate::error::word_enum!(Channel {
+    ForceX = "force_x",
+    ForceY = "force_y",
+    ForceZ = "force_z",
+    TorqueX = "torque_x",
+    TorqueY = "torque_y",
+    TorqueZ = "torque_z",
+});
 
 /// The time profile of a disturbance, with its times as plant-step counts.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -11,9 +11,8 @@ pub mod circle;
 pub mod pieces;
 
 pub use circle::Circle;
-pub use pieces::{PieceConfig, PieceKind, Pieces};
+pub use pieces::{PieceConfig, PieceKind, PieceShape, Pieces};
 
-use crate::error::check::KindKeys;
 use crate::error::ConfigError;
 use nalgebra::Vector3;
 
@@ -38,140 +37,115 @@ pub trait Path: Send + Sync + std::fmt::Debug {
 
 /// `path.kind`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum PathKind {
     /// The parametric circle.
     Circle,
     /// A sequence of pieces.
     Pieces,
 }
+crate::error::word_enum!(PathKind {
+    Circle = "circle",
+    Pieces = "pieces",
+});
 
-/// The `[path]` table. Keys of the kind not chosen must be absent.
+/// The `[path]` table: one variant per `kind`, each with only its own keys (a key of the other
+/// kind is refused when the file is read).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
-pub struct PathConfig {
-    /// `circle` or `pieces`.
-    pub kind: PathKind,
-    /// circle: centre [cx, cy] [m] (default [0, 0]).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub center_m: Option<[f64; 2]>,
-    /// circle: radius r [m] (default 0.5).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub radius_m: Option<f64>,
-    /// circle: mean height [m] (default 3).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub z_mean_m: Option<f64>,
-    /// circle: height amplitude [m] (default 2): z = z_mean − z_amplitude cos ωt.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub z_amplitude_m: Option<f64>,
-    /// circle: period [s] (default 40), ω = 2π/period.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub period_s: Option<f64>,
-    /// circle: constant ψr [rad] (default 0).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub yaw_rad: Option<f64>,
-    /// pieces: start point [m] (required).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub start_m: Option<[f64; 3]>,
-    /// pieces: initial ψr [rad] (default 0).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub start_yaw_rad: Option<f64>,
-    /// pieces: the `[[path.piece]]` tables, in order.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Vec::is_empty")
-    )]
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        tag = "kind",
+        rename_all = "lowercase",
+        try_from = "crate::scenario::raw::PathRaw"
+    )
+)]
+pub enum PathConfig {
+    /// `kind = "circle"`.
+    Circle(CircleConfig),
+    /// `kind = "pieces"`.
+    Pieces(PiecesConfig),
+}
+
+/// The keys of a `circle` path; every key has the paper's value as default.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct CircleConfig {
+    /// Centre [cx, cy] [m] (default [0, 0]).
+    pub center_m: [f64; 2],
+    /// Radius r [m] (default 0.5).
+    pub radius_m: f64,
+    /// Mean height [m] (default 3).
+    pub z_mean_m: f64,
+    /// Height amplitude [m] (default 2): z = z_mean − z_amplitude cos ωt.
+    pub z_amplitude_m: f64,
+    /// Period [s] (default 40), ω = 2π/period.
+    pub period_s: f64,
+    /// Constant ψr [rad] (default 0).
+    pub yaw_rad: f64,
+}
+
+impl Default for CircleConfig {
+    /// The circle of paper §6.
+    fn default() -> Self {
+        let c = Circle::paper();
+        Self {
+            center_m: c.center,
+            radius_m: c.radius,
+            z_mean_m: c.z_mean,
+            z_amplitude_m: c.z_amplitude,
+            period_s: c.period,
+            yaw_rad: c.yaw,
+        }
+    }
+}
+
+/// The keys of a `pieces` path.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct PiecesConfig {
+    /// Start point [m] (required).
+    pub start_m: [f64; 3],
+    /// Initial ψr [rad] (default 0).
+    pub start_yaw_rad: f64,
+    /// The `[[path.piece]]` tables, in order.
     pub piece: Vec<PieceConfig>,
 }
 
 impl PathConfig {
-    /// The same configuration with every default of its kind filled in (what `scenario.toml`
-    /// writes back).
-    pub fn resolved(&self) -> Self {
-        let mut r = self.clone();
-        match self.kind {
-            PathKind::Circle => {
-                let c = Circle::paper();
-                r.center_m.get_or_insert(c.center);
-                r.radius_m.get_or_insert(c.radius);
-                r.z_mean_m.get_or_insert(c.z_mean);
-                r.z_amplitude_m.get_or_insert(c.z_amplitude);
-                r.period_s.get_or_insert(c.period);
-                r.yaw_rad.get_or_insert(c.yaw);
-            }
-            PathKind::Pieces => {
-                r.start_yaw_rad.get_or_insert(0.0);
-            }
+    /// Which kind of path.
+    pub fn kind(&self) -> PathKind {
+        match self {
+            PathConfig::Circle(_) => PathKind::Circle,
+            PathConfig::Pieces(_) => PathKind::Pieces,
         }
-        r
     }
 
     /// Validates the table and builds the path; times are checked against the plant step `h`.
+    ///
+    /// # Errors
+    /// The first value that breaks a rule, with its dotted key (`path.radius_m`,
+    /// `path.piece[2].duration_s`).
     pub fn build(&self, h: f64) -> Result<Box<dyn Path>, ConfigError> {
-        match self.kind {
-            PathKind::Circle => {
-                let keys = KindKeys::new("path", "a path", "circle");
-                keys.forbid("start_m", self.start_m.is_some())?;
-                keys.forbid("start_yaw_rad", self.start_yaw_rad.is_some())?;
-                keys.forbid("piece", !self.piece.is_empty())?;
-                let r = self.resolved();
+        match self {
+            PathConfig::Circle(c) => {
                 let circle = Circle {
-                    center: r.center_m.unwrap_or_default(),
-                    radius: r.radius_m.unwrap_or_default(),
-                    z_mean: r.z_mean_m.unwrap_or_default(),
-                    z_amplitude: r.z_amplitude_m.unwrap_or_default(),
-                    period: r.period_s.unwrap_or_default(),
-                    yaw: r.yaw_rad.unwrap_or_default(),
+                    center: c.center_m,
+                    radius: c.radius_m,
+                    z_mean: c.z_mean_m,
+                    z_amplitude: c.z_amplitude_m,
+                    period: c.period_s,
+                    yaw: c.yaw_rad,
                 };
                 circle.validate()?;
                 Ok(Box::new(circle))
             }
-            PathKind::Pieces => {
-                let keys = KindKeys::new("path", "a path", "pieces");
-                for (key, present) in [
-                    ("center_m", self.center_m.is_some()),
-                    ("radius_m", self.radius_m.is_some()),
-                    ("z_mean_m", self.z_mean_m.is_some()),
-                    ("z_amplitude_m", self.z_amplitude_m.is_some()),
-                    ("period_s", self.period_s.is_some()),
-                    ("yaw_rad", self.yaw_rad.is_some()),
-                ] {
-                    keys.forbid(key, present)?;
-                }
-                let start = keys.require("start_m", self.start_m)?;
-                Ok(Box::new(Pieces::new(
-                    Vector3::from(start),
-                    self.start_yaw_rad.unwrap_or(0.0),
-                    &self.piece,
-                    h,
-                )?))
-            }
+            PathConfig::Pieces(p) => Ok(Box::new(Pieces::new(
+                Vector3::from(p.start_m),
+                p.start_yaw_rad,
+                &p.piece,
+                h,
+            )?)),
         }
     }
 }

@@ -11,15 +11,13 @@
 //! comparing them with t_k = k h decides exactly as comparing k with n (see [`crate::grid`]).
 
 use super::{Path, PathSample};
-use crate::error::check::{self, KindKeys};
+use crate::error::check;
 use crate::error::{ConfigError, Rule};
 use crate::grid;
 use nalgebra::{Vector2, Vector3};
 
 /// `path.piece[i].kind`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum PieceKind {
     /// Stay where the previous piece ended.
     Hold,
@@ -33,40 +31,83 @@ pub enum PieceKind {
     /// To `to_m` along the minimum-jerk profile s(τ) = 10τ³ − 15τ⁴ + 6τ⁵.
     Smooth,
 }
+crate::error::word_enum!(PieceKind {
+    Hold = "hold",
+    Line = "line",
+    Arc = "arc",
+    Step = "step",
+    Smooth = "smooth",
+});
 
-/// One `[[path.piece]]` table.
-#[derive(Debug, Clone, PartialEq)]
+/// What a piece does, with the keys of its kind only.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "lowercase"))]
+pub enum PieceShape {
+    /// Stay where the previous piece ended.
+    Hold,
+    /// Straight to `to_m` [m] at constant velocity.
+    Line {
+        /// End point [m].
+        to_m: [f64; 3],
+    },
+    /// Circular arc about `center_m` [x, y] [m] through `sweep_rad` [rad] (positive:
+    /// counter-clockwise) at constant angular rate, at constant z.
+    Arc {
+        /// Centre [x, y] [m].
+        center_m: [f64; 2],
+        /// Sweep [rad].
+        sweep_rad: f64,
+    },
+    /// Jump to `to_m` [m] at the piece's start, then hold.
+    Step {
+        /// The point jumped to [m].
+        to_m: [f64; 3],
+    },
+    /// To `to_m` [m] along the minimum-jerk profile.
+    Smooth {
+        /// End point [m].
+        to_m: [f64; 3],
+    },
+}
+
+impl PieceShape {
+    /// Which kind of piece.
+    pub fn kind(&self) -> PieceKind {
+        match self {
+            PieceShape::Hold => PieceKind::Hold,
+            PieceShape::Line { .. } => PieceKind::Line,
+            PieceShape::Arc { .. } => PieceKind::Arc,
+            PieceShape::Step { .. } => PieceKind::Step,
+            PieceShape::Smooth { .. } => PieceKind::Smooth,
+        }
+    }
+}
+
+/// One `[[path.piece]]` table: the keys every kind takes, and its shape.
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(feature = "serde", serde(try_from = "crate::scenario::raw::PieceRaw"))]
 pub struct PieceConfig {
-    /// What the piece does.
-    pub kind: PieceKind,
+    /// What the piece does (`kind` and its keys).
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub shape: PieceShape,
     /// Duration [s], > 0, a multiple of the plant step.
     pub duration_s: f64,
-    /// End point [m] (`line`, `step`, `smooth`).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub to_m: Option<[f64; 3]>,
-    /// Arc centre [x, y] [m] (`arc`).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub center_m: Option<[f64; 2]>,
-    /// Arc sweep [rad] (`arc`), positive counter-clockwise.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub sweep_rad: Option<f64>,
     /// ψr from this piece's start on [rad] (any kind).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub yaw_rad: Option<f64>,
+}
+
+impl PieceConfig {
+    /// A piece of `shape` lasting `duration_s` [s], without a yaw of its own.
+    pub fn new(shape: PieceShape, duration_s: f64) -> Self {
+        Self {
+            shape,
+            duration_s,
+            yaw_rad: None,
+        }
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -167,9 +208,7 @@ impl Pieces {
         let mut yaw = start_yaw;
         let mut steps_so_far: u64 = 0;
         for (i, c) in configs.iter().enumerate() {
-            let kind_name = format!("{:?}", c.kind).to_lowercase();
-            let keys = KindKeys::new(&format!("path.piece[{i}]"), "a piece", &kind_name);
-            let key = |k: &str| keys.key(k);
+            let key = |k: &str| format!("path.piece[{i}].{k}");
             check::positive(&key("duration_s"), c.duration_s)?;
             let n = grid::steps(&key("duration_s"), c.duration_s, h, "timing.plant_step_s")?;
             if n == 0 {
@@ -184,38 +223,28 @@ impl Pieces {
             if let Some(y) = c.yaw_rad {
                 yaw = check::finite(&key("yaw_rad"), y)?;
             }
-            if let Some(to) = c.to_m {
-                check::finite_all(&key("to_m"), &to)?;
-            }
-            let to = c.to_m.map(Vector3::from);
-            let shape = match c.kind {
-                PieceKind::Hold | PieceKind::Step => {
-                    keys.forbid("center_m", c.center_m.is_some())?;
-                    keys.forbid("sweep_rad", c.sweep_rad.is_some())?;
-                    if c.kind == PieceKind::Hold {
-                        keys.forbid("to_m", to.is_some())?;
-                        Shape::Hold { at: point }
-                    } else {
-                        Shape::Hold {
-                            at: keys.require("to_m", to)?,
-                        }
-                    }
-                }
-                PieceKind::Line | PieceKind::Smooth => {
-                    let to = keys.require("to_m", to)?;
-                    keys.forbid("center_m", c.center_m.is_some())?;
-                    keys.forbid("sweep_rad", c.sweep_rad.is_some())?;
-                    if c.kind == PieceKind::Line {
-                        Shape::Line { from: point, to }
-                    } else {
-                        Shape::Smooth { from: point, to }
-                    }
-                }
-                PieceKind::Arc => {
-                    keys.forbid("to_m", to.is_some())?;
-                    let center = Vector2::from(keys.require("center_m", c.center_m)?);
-                    check::finite_all(&key("center_m"), center.as_slice())?;
-                    let sweep = keys.require_finite("sweep_rad", c.sweep_rad)?;
+            let to = |to_m: &[f64; 3]| -> Result<Vector3<f64>, ConfigError> {
+                check::finite_all(&key("to_m"), to_m)?;
+                Ok(Vector3::from(*to_m))
+            };
+            let shape = match &c.shape {
+                PieceShape::Hold => Shape::Hold { at: point },
+                PieceShape::Step { to_m } => Shape::Hold { at: to(to_m)? },
+                PieceShape::Line { to_m } => Shape::Line {
+                    from: point,
+                    to: to(to_m)?,
+                },
+                PieceShape::Smooth { to_m } => Shape::Smooth {
+                    from: point,
+                    to: to(to_m)?,
+                },
+                PieceShape::Arc {
+                    center_m,
+                    sweep_rad,
+                } => {
+                    check::finite_all(&key("center_m"), center_m)?;
+                    let center = Vector2::from(*center_m);
+                    let sweep = check::finite(&key("sweep_rad"), *sweep_rad)?;
                     let offset = point.xy() - center;
                     let radius = offset.norm();
                     if radius <= 1e-9 {

@@ -11,12 +11,16 @@
 //! explicitly).
 
 pub mod disturbance;
+#[cfg(feature = "serde")]
+#[doc(hidden)]
+pub mod raw;
 pub mod tables;
 
-pub use disturbance::{DisturbanceConfig, DisturbanceKind};
+pub use disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 pub use tables::{
-    ActuatorKind, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
-    PlantConfig, SimulationConfig, TerminationConfig, TimingConfig, VehicleConfig,
+    ActuatorKind, ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName,
+    InitialConfig, PlantConfig, PlantKind, SimulationConfig, TerminationConfig, TimingConfig,
+    VehicleConfig,
 };
 
 use crate::control::backstepping::{BacksteppingAttitude, BacksteppingPosition};
@@ -69,13 +73,11 @@ pub struct Scenario {
 }
 
 impl Scenario {
-    /// The scenario with every optional key of its path and disturbances written out (what
-    /// `scenario.toml` records, so that running it repeats the run exactly).
+    /// The scenario with every default written out (what `scenario.toml` records, so that
+    /// running it repeats the run exactly). The tables hold every key of their kind with its
+    /// default already, so this is a copy.
     pub fn resolved(&self) -> Self {
-        let mut r = self.clone();
-        r.path = self.path.resolved();
-        r.disturbance = self.disturbance.iter().map(|d| d.resolved()).collect();
-        r
+        self.clone()
     }
 
     /// The validated rates.
@@ -89,6 +91,9 @@ impl Scenario {
     }
 
     /// Validates every value and builds the simulation.
+    ///
+    /// # Errors
+    /// The first value that breaks a rule, as a [`ConfigError`] with its dotted key.
     pub fn build(&self) -> Result<Simulation, ConfigError> {
         if self.name.trim().is_empty() {
             return Err(ConfigError::new(
@@ -136,33 +141,29 @@ impl Scenario {
         let c = &self.controller;
         let command_limits = c.limits()?;
         let (dt, h_att) = (timing.position_step(), timing.attitude_step());
-        let (integral, anti_windup) = (c.integral_action, c.anti_windup);
-        // Both cascades are built, so that every key is validated whichever one runs.
-        let esspc = Esspc::new(
-            &vehicle,
-            &c.esspc,
-            &command_limits,
-            dt,
-            integral,
-            anti_windup,
-        )?;
-        let hinf = HinfAttitude::new(&vehicle, &c.hinf, h_att, integral, anti_windup)?;
-        let bs_position = BacksteppingPosition::new(
-            &vehicle,
-            &c.backstepping,
-            &command_limits,
-            dt,
-            integral,
-            anti_windup,
-        )?;
-        let bs_attitude =
-            BacksteppingAttitude::new(&vehicle, &c.backstepping, h_att, integral, anti_windup)?;
+        let integral = c.integral();
         let (position, attitude): (Box<dyn PositionController>, Box<dyn AttitudeController>) =
-            match c.kind {
-                ControllerKind::MpcHinf => (Box::new(esspc), Box::new(hinf)),
-                ControllerKind::Backstepping => (Box::new(bs_position), Box::new(bs_attitude)),
+            match &c.law {
+                ControlLaw::MpcHinf { esspc, hinf } => (
+                    Box::new(Esspc::new(&vehicle, esspc, &command_limits, dt, integral)?),
+                    Box::new(HinfAttitude::new(&vehicle, hinf, h_att, integral)?),
+                ),
+                ControlLaw::Backstepping { backstepping } => (
+                    Box::new(BacksteppingPosition::new(
+                        &vehicle,
+                        backstepping,
+                        &command_limits,
+                        dt,
+                        integral,
+                    )?),
+                    Box::new(BacksteppingAttitude::new(
+                        &vehicle,
+                        backstepping,
+                        h_att,
+                        integral,
+                    )?),
+                ),
             };
-        check::positive("controller.filter.omega_rad_s", c.filter.omega_rad_s)?;
         let filter = AttitudeFilter::new(c.filter.kind(), h_att)?;
         Ok(Simulation {
             timing,
@@ -170,7 +171,7 @@ impl Scenario {
             actuator,
             disturbances,
             path,
-            controller: Cascade::new(position, filter, attitude),
+            controller: Box::new(Cascade::new(position, filter, attitude)),
             initial,
             limits,
             measure_control_time: true,

@@ -1,7 +1,8 @@
 //! The tables of a scenario file (interfaces.md "Scenario file"). Every key carries its unit and
 //! has the paper's value as default (scenarios.md).
 
-use crate::control::{CommandLimits, EsspcTuning, FilterKind, HinfTuning};
+use crate::control::backstepping::BacksteppingGains;
+use crate::control::{CommandLimits, EsspcTuning, FilterKind, HinfTuning, IntegralAction};
 use crate::error::{check, ConfigError, Rule};
 use crate::model::{ActuatorLimits, PlantParams, PlantState, VehicleParams};
 use crate::sim::ValidityLimits;
@@ -72,21 +73,32 @@ impl VehicleConfig {
     }
 }
 
-/// `plant.actuator`.
+/// `plant.kind`: which plant model flies. One kind today; the rotor-level vehicle is the next.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum PlantKind {
+    /// The rigid body (S7–S8) driven by thrust and body torques through the `ideal` actuator
+    /// (S9).
+    #[default]
+    Ideal,
+}
+crate::error::word_enum!(PlantKind { Ideal = "ideal" });
+
+/// `plant.actuator` (kept for files written before `plant.kind`; `ideal` is the only value).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ActuatorKind {
     /// Thrust and body torques applied directly, clamped (S9).
     #[default]
     Ideal,
 }
+crate::error::word_enum!(ActuatorKind { Ideal = "ideal" });
 
 /// `[plant]`: the simulated vehicle (S8) and its actuator (S9).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct PlantConfig {
+    /// Which plant model (default `ideal`).
+    pub kind: PlantKind,
     /// 1 + δm.
     pub mass_scale: f64,
     /// 1 + δJ.
@@ -107,6 +119,7 @@ impl Default for PlantConfig {
     fn default() -> Self {
         let a = ActuatorLimits::default();
         Self {
+            kind: PlantKind::Ideal,
             mass_scale: 1.0,
             inertia_scale: 1.0,
             cross_inertia_kg_m2: [2.0e-4, 4.0e-4, 3.0e-4],
@@ -240,10 +253,8 @@ impl TerminationConfig {
     }
 }
 
-/// `controller.kind`.
+/// `controller.kind`: which cascade.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum ControllerKind {
     /// E-SSPC position loop + nonlinear H∞ attitude loop (the paper's structure).
     #[default]
@@ -251,21 +262,13 @@ pub enum ControllerKind {
     /// Integral backstepping position and attitude (the paper's baseline).
     Backstepping,
 }
-
-impl ControllerKind {
-    /// The name used in files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            ControllerKind::MpcHinf => "mpc-hinf",
-            ControllerKind::Backstepping => "backstepping",
-        }
-    }
-}
+crate::error::word_enum!(ControllerKind {
+    MpcHinf = "mpc-hinf",
+    Backstepping = "backstepping",
+});
 
 /// `controller.filter.kind`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum FilterKindName {
     /// The third-order filter (S20).
     #[default]
@@ -273,46 +276,125 @@ pub enum FilterKindName {
     /// No filter.
     None,
 }
+crate::error::word_enum!(FilterKindName {
+    ThirdOrder = "third-order",
+    None = "none",
+});
 
-/// `[controller.filter]`.
-#[derive(Debug, Clone, PartialEq)]
+/// `[controller.filter]`: one variant per `kind` (default `third-order`), each with only its
+/// own keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
-pub struct FilterConfig {
-    /// Which filter.
-    pub kind: FilterKindName,
-    /// ωf [rad/s].
-    pub omega_rad_s: f64,
+#[cfg_attr(
+    feature = "serde",
+    serde(
+        tag = "kind",
+        rename_all = "kebab-case",
+        try_from = "crate::scenario::raw::FilterRaw"
+    )
+)]
+pub enum FilterConfig {
+    /// The third-order filter (S20).
+    ThirdOrder {
+        /// ωf [rad/s] (default 30).
+        omega_rad_s: f64,
+    },
+    /// No filter: ηr = ηc.
+    None,
 }
 
 impl Default for FilterConfig {
+    /// The third-order filter at ωf = 30 rad/s.
     fn default() -> Self {
-        Self {
-            kind: FilterKindName::ThirdOrder,
-            omega_rad_s: 30.0,
-        }
+        FilterConfig::ThirdOrder { omega_rad_s: 30.0 }
     }
 }
 
 impl FilterConfig {
+    /// Which filter.
+    pub fn kind_name(&self) -> FilterKindName {
+        match self {
+            FilterConfig::ThirdOrder { .. } => FilterKindName::ThirdOrder,
+            FilterConfig::None => FilterKindName::None,
+        }
+    }
+
+    /// ωf [rad/s] of the third-order filter.
+    pub fn omega_rad_s(&self) -> Option<f64> {
+        match *self {
+            FilterConfig::ThirdOrder { omega_rad_s } => Some(omega_rad_s),
+            FilterConfig::None => None,
+        }
+    }
+
     /// The filter kind with its bandwidth.
     pub fn kind(&self) -> FilterKind {
-        match self.kind {
-            FilterKindName::ThirdOrder => FilterKind::ThirdOrder {
-                omega: self.omega_rad_s,
-            },
-            FilterKindName::None => FilterKind::None,
+        match *self {
+            FilterConfig::ThirdOrder { omega_rad_s } => {
+                FilterKind::ThirdOrder { omega: omega_rad_s }
+            }
+            FilterConfig::None => FilterKind::None,
         }
     }
 }
 
-/// `[controller]`.
+/// The control law of `[controller]`: one variant per `controller.kind`, each with only its own
+/// tables.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "kebab-case"))]
+pub enum ControlLaw {
+    /// E-SSPC position loop + nonlinear H∞ attitude loop.
+    MpcHinf {
+        /// `[controller.esspc]`.
+        esspc: EsspcTuning,
+        /// `[controller.hinf]`.
+        hinf: HinfTuning,
+    },
+    /// Integral backstepping.
+    Backstepping {
+        /// `[controller.backstepping]`.
+        backstepping: BacksteppingGains,
+    },
+}
+
+impl Default for ControlLaw {
+    fn default() -> Self {
+        Self::of(ControllerKind::MpcHinf)
+    }
+}
+
+impl ControlLaw {
+    /// The law of `kind` with its default tuning.
+    pub fn of(kind: ControllerKind) -> Self {
+        match kind {
+            ControllerKind::MpcHinf => ControlLaw::MpcHinf {
+                esspc: EsspcTuning::default(),
+                hinf: HinfTuning::default(),
+            },
+            ControllerKind::Backstepping => ControlLaw::Backstepping {
+                backstepping: BacksteppingGains::default(),
+            },
+        }
+    }
+
+    /// Which kind.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            ControlLaw::MpcHinf { .. } => ControllerKind::MpcHinf,
+            ControlLaw::Backstepping { .. } => ControllerKind::Backstepping,
+        }
+    }
+}
+
+/// `[controller]`: the keys every kind takes, and the law (`kind` and its tables).
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "crate::scenario::raw::ControllerRaw")
+)]
 pub struct ControllerConfig {
-    /// Which cascade.
-    pub kind: ControllerKind,
     /// Integral action in both loops of whichever controller runs.
     pub integral_action: bool,
     /// Tilt limit [rad], in (0, π/2).
@@ -323,36 +405,75 @@ pub struct ControllerConfig {
     pub thrust_max_n: f64,
     /// Freeze integrators whose channel is saturated (control.md §2; the paper has none).
     pub anti_windup: bool,
-    /// `[controller.esspc]`.
-    pub esspc: EsspcTuning,
-    /// `[controller.hinf]`.
-    pub hinf: HinfTuning,
     /// `[controller.filter]`.
     pub filter: FilterConfig,
-    /// `[controller.backstepping]`.
-    pub backstepping: crate::control::backstepping::BacksteppingGains,
+    /// `kind` and the tables of that kind.
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub law: ControlLaw,
 }
 
 impl Default for ControllerConfig {
     fn default() -> Self {
         let l = CommandLimits::default();
         Self {
-            kind: ControllerKind::MpcHinf,
             integral_action: true,
             tilt_max_rad: l.tilt_max,
             thrust_min_n: l.thrust_min,
             thrust_max_n: l.thrust_max,
             anti_windup: false,
-            esspc: EsspcTuning::default(),
-            hinf: HinfTuning::default(),
             filter: FilterConfig::default(),
-            backstepping: Default::default(),
+            law: ControlLaw::default(),
         }
     }
 }
 
 impl ControllerConfig {
+    /// Which cascade.
+    pub fn kind(&self) -> ControllerKind {
+        self.law.kind()
+    }
+
+    /// Switches to the law of `kind` with its default tuning (a no-op if it is already that
+    /// kind, so a tuning is kept).
+    pub fn set_kind(&mut self, kind: ControllerKind) {
+        if self.kind() != kind {
+            self.law = ControlLaw::of(kind);
+        }
+    }
+
+    /// `[controller.esspc]`, for a `mpc-hinf` controller.
+    pub fn esspc(&self) -> Option<&EsspcTuning> {
+        match &self.law {
+            ControlLaw::MpcHinf { esspc, .. } => Some(esspc),
+            ControlLaw::Backstepping { .. } => None,
+        }
+    }
+
+    /// `[controller.hinf]`, for a `mpc-hinf` controller.
+    pub fn hinf(&self) -> Option<&HinfTuning> {
+        match &self.law {
+            ControlLaw::MpcHinf { hinf, .. } => Some(hinf),
+            ControlLaw::Backstepping { .. } => None,
+        }
+    }
+
+    /// `[controller.backstepping]`, for a `backstepping` controller.
+    pub fn backstepping(&self) -> Option<&BacksteppingGains> {
+        match &self.law {
+            ControlLaw::Backstepping { backstepping } => Some(backstepping),
+            ControlLaw::MpcHinf { .. } => None,
+        }
+    }
+
+    /// The integrators' options of both loops.
+    pub fn integral(&self) -> IntegralAction {
+        IntegralAction::new(self.integral_action, self.anti_windup)
+    }
+
     /// The validated command limits.
+    ///
+    /// # Errors
+    /// A limit that is not finite, a minimum not below the maximum, a tilt outside (0, π/2).
     pub fn limits(&self) -> Result<CommandLimits, ConfigError> {
         let l = CommandLimits {
             thrust_min: self.thrust_min_n,

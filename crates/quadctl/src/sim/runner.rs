@@ -4,8 +4,8 @@
 //! 2. if k is a multiple of Δt/h: the position controller, with the path at t_k → U1, ηc;
 //! 3. if k is a multiple of h_att/h: the attitude controller with the filter's state at t_k,
 //!    then the filter advances (S20) → τηa;
-//! 4. a non-finite command (or a controller error) stops the run `non_finite` at t_k; otherwise
-//!    the actuator (S9) maps and clamps it, held until the next update;
+//! 4. a controller error stops the run `controller_error` at t_k, a non-finite command
+//!    `non_finite`; otherwise the actuator (S9) maps and clamps it, held until the next update;
 //! 5. RK4 from t_k to t_k+1 with the disturbances held at their value at t_k; q renormalised;
 //! 6. the validity check (S11) on the new state; on failure the run stops at t_k+1.
 //!
@@ -15,7 +15,8 @@
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
 use super::trace::{Trace, TraceRow};
-use crate::control::{AttitudeReference, Cascade, PositionCommand};
+use crate::control::{AttitudeReference, Controller, PositionCommand};
+use crate::error::ControlError;
 use crate::model::kinematics::wrap_angle;
 use crate::model::{ActuatorLimits, AppliedInput, Disturbances, Measurement, Plant, PlantState};
 use crate::path::{Path, PathSample};
@@ -41,8 +42,8 @@ pub struct Simulation {
     pub disturbances: Disturbances,
     /// The reference path.
     pub path: Box<dyn Path>,
-    /// The controllers.
-    pub controller: Cascade,
+    /// The controller (any [`Controller`]; the scenario builds a [`crate::control::Cascade`]).
+    pub controller: Box<dyn Controller>,
     /// The initial plant state.
     pub initial: PlantState,
     /// The validity set (S11).
@@ -117,7 +118,7 @@ impl Simulation {
                 tilt_limited: false,
             },
             torque: Vector3::zeros(),
-            reference: self.controller.filter_state(),
+            reference: self.controller.attitude_reference(),
             applied: AppliedInput::zero(),
         };
         let mut sample = self.path.sample(0.0);
@@ -129,7 +130,7 @@ impl Simulation {
         for k in 0..n {
             let t = timing.time(k);
             let position_update = k % timing.position_every == 0;
-            let mut failure = None;
+            let mut failure: Option<ControlError> = None;
             if position_update {
                 let start = self.measure_control_time.then(Instant::now);
                 match self.controller.position_update(&m, &sample) {
@@ -137,7 +138,7 @@ impl Simulation {
                     Err(e) => {
                         held.position.thrust = f64::NAN;
                         held.position.attitude = Vector3::repeat(f64::NAN);
-                        failure = Some(e.to_string());
+                        failure = Some(e);
                     }
                 }
                 if let Some(s) = start {
@@ -159,7 +160,7 @@ impl Simulation {
                     Ok(tau) => held.torque = tau,
                     Err(e) => {
                         held.torque = Vector3::repeat(f64::NAN);
-                        failure = Some(e.to_string());
+                        failure = Some(e);
                     }
                 }
                 if let Some(s) = start {
@@ -179,15 +180,16 @@ impl Simulation {
                     .apply(&trig, held.position.thrust, &held.torque);
             }
             rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
-            if failure.is_some() || !finite {
-                let detail = failure.unwrap_or_else(|| {
-                    format!(
-                        "non-finite command (U1 = {}, ηc = {:?}, τηa = {:?})",
-                        held.position.thrust,
-                        held.position.attitude.as_slice(),
-                        held.torque.as_slice()
-                    )
-                });
+            if let Some(cause) = failure {
+                return self.finish(rows, times, Termination::ControllerError { t, cause });
+            }
+            if !finite {
+                let detail = format!(
+                    "non-finite command (U1 = {}, ηc = {:?}, τηa = {:?})",
+                    held.position.thrust,
+                    held.position.attitude.as_slice(),
+                    held.torque.as_slice()
+                );
                 return self.finish(
                     rows,
                     times,
@@ -201,14 +203,14 @@ impl Simulation {
             sample = self.path.sample(t_next);
             (m, trig) = state.measure_with_trig();
             if let Some((reason, detail)) = self.check(&state, &m, &sample) {
-                held.reference = self.controller.filter_state();
+                held.reference = self.controller.attitude_reference();
                 rows.push(row(k + 1, t_next, &state, m.eta, &sample, &held, false));
                 return self.finish(rows, times, diverged(reason, t_next, detail));
             }
         }
         // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
         // the commands held from step N − 1; no controller runs at T.
-        held.reference = self.controller.filter_state();
+        held.reference = self.controller.attitude_reference();
         rows.push(row(n, timing.time(n), &state, m.eta, &sample, &held, false));
         self.finish(rows, times, Termination::Completed)
     }

@@ -1,5 +1,6 @@
 //! How a run ends (simulation.md "Termination", S11).
 
+use crate::error::ControlError;
 use std::fmt;
 
 /// Why a run stopped early.
@@ -9,7 +10,8 @@ pub enum DivergenceReason {
     Tilt,
     /// ‖p − p_ref(t)‖ beyond `termination.max_position_error_m`.
     Position,
-    /// A NaN or ∞ in the state or in a command.
+    /// A NaN or ∞ in the state or in a command (a controller that *reports* one ends the run
+    /// [`Termination::ControllerError`] instead).
     NonFinite,
 }
 
@@ -38,9 +40,26 @@ pub enum Termination {
         /// What, in words (e.g. `|θ| = 1.53 rad`).
         detail: String,
     },
+    /// Stopped at `t` [s] because the controller returned an error (a non-finite input or
+    /// value, a matrix it could not factorise): the row at `t` holds NaN commands.
+    ControllerError {
+        /// When [s].
+        t: f64,
+        /// What the controller reported.
+        cause: ControlError,
+    },
 }
 
 impl Termination {
+    /// The word used in `metrics.json` (`completed`, `diverged`, `controller_error`).
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Termination::Completed => "completed",
+            Termination::Diverged { .. } => "diverged",
+            Termination::ControllerError { .. } => "controller_error",
+        }
+    }
+
     /// True for [`Termination::Completed`].
     pub fn is_completed(&self) -> bool {
         matches!(self, Termination::Completed)
@@ -55,6 +74,10 @@ impl fmt::Display for Termination {
                 // t = k h carries float noise (0.23900000000000002): shown to the nanosecond.
                 let t = (t * 1e9).round() / 1e9;
                 write!(f, "diverged ({}) at t = {t} s: {detail}", reason.name())
+            }
+            Termination::ControllerError { t, cause } => {
+                let t = (t * 1e9).round() / 1e9;
+                write!(f, "controller_error at t = {t} s: {cause}")
             }
         }
     }

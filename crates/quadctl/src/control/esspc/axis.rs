@@ -26,8 +26,6 @@ use nalgebra::{Cholesky, DMatrix, DVector};
 
 /// `controller.esspc.terminal`: the terminal weight P of (S16).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Terminal {
     /// The stabilising DARE solution for (A, B_hover, Q, R) (S18).
     #[default]
@@ -35,6 +33,10 @@ pub enum Terminal {
     /// P = 0 (literally paper (40)).
     None,
 }
+crate::error::word_enum!(Terminal {
+    Dare = "dare",
+    None = "none",
+});
 
 /// Largest horizon accepted (the prediction matrices grow as N2 · Nu).
 pub const MAX_HORIZON: usize = 500;

@@ -21,7 +21,7 @@ pub mod prediction;
 
 pub use axis::{AxisDesign, AxisMpc, Terminal};
 
-use super::integrator::Integrator;
+use super::integrator::{IntegralAction, Integrator};
 use super::inversion::position_command;
 use super::reference::{reference_inputs, ReferenceThrust};
 use super::{check_position_inputs, CommandLimits, PositionCommand, PositionController};
@@ -117,14 +117,17 @@ pub struct Esspc {
 
 impl Esspc {
     /// The controller for the design `vehicle`, updated every `step` = Δt [s].
+    ///
+    /// # Errors
+    /// The first bad value, with its key (`controller.esspc.height.horizon`, …).
     pub fn new(
         vehicle: &VehicleParams,
         tuning: &EsspcTuning,
         limits: &CommandLimits,
         step: f64,
-        integral_action: bool,
-        anti_windup: bool,
+        integral: IntegralAction,
     ) -> Result<Self, ConfigError> {
+        let integral_action = integral.enabled();
         vehicle.validate()?;
         limits.validate()?;
         let step = check::positive("timing.position_step_s", step)?;
@@ -173,7 +176,8 @@ impl Esspc {
             height,
             x_axis,
             y_axis,
-            sigma: Integrator::new("timing.position_step_s", step, integral_action, anti_windup)?,
+            sigma: Integrator::new(step, integral)
+                .map_err(|e| e.at(|_| "timing.position_step_s".into()))?,
         })
     }
 

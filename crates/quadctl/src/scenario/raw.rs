@@ -1,0 +1,488 @@
+//! Reading the tagged tables of a scenario file (`[path]`, `[[path.piece]]`,
+//! `[[disturbance]]`, `[controller]`, `[controller.filter]`).
+//!
+//! Each of these tables is a Rust enum whose variants hold only the keys of their `kind`. serde's
+//! own internally tagged enums buffer the table before they read `kind`, which loses the key
+//! path of every error inside it, has no default variant when `kind` is missing, and cannot be
+//! combined with `flatten` and `deny_unknown_fields`. So each table is read first as the union
+//! of its kinds' keys (derived, `deny_unknown_fields`: an unknown key, a bad type or a bad word is
+//! reported at its exact key), then converted to its variant, which refuses a key of another kind
+//! and a key the kind requires that is missing, naming the key:
+//!
+//! ```text
+//! path: `radius_m` is not a key of a path of kind "pieces" (it takes `kind`, `start_m`, …)
+//! path.piece[0]: `center_m` is required for a piece of kind "arc"
+//! ```
+//!
+//! A missing `kind` is the default kind where there is one (`controller.kind = "mpc-hinf"`,
+//! `controller.filter.kind = "third-order"`), and required otherwise.
+
+use super::disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
+use super::tables::{ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName};
+use crate::control::backstepping::BacksteppingGains;
+use crate::control::{EsspcTuning, HinfTuning};
+use crate::error::word_list;
+use crate::model::Channel;
+use crate::path::{
+    CircleConfig, PathConfig, PathKind, PieceConfig, PieceKind, PieceShape, PiecesConfig,
+};
+use serde::Deserialize;
+use std::fmt;
+
+/// Why a table does not fit its `kind`; serde reports it at the table's key.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KindError(String);
+
+impl fmt::Display for KindError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+/// The keys of one kind of table.
+struct Kind {
+    /// `a path`, `a piece`, …
+    what: &'static str,
+    /// The kind's word.
+    name: &'static str,
+    /// Every key it takes, `kind` first.
+    keys: &'static [&'static str],
+}
+
+impl Kind {
+    /// Refuses the first key present that this kind does not take.
+    fn only(&self, present: &[(&'static str, bool)]) -> Result<(), KindError> {
+        match present
+            .iter()
+            .find(|(key, there)| *there && !self.keys.contains(key))
+        {
+            Some((key, _)) => Err(KindError(format!(
+                "`{key}` is not a key of {} of kind \"{}\" (it takes {})",
+                self.what,
+                self.name,
+                word_list(self.keys)
+            ))),
+            None => Ok(()),
+        }
+    }
+
+    /// The value of a key this kind requires.
+    fn required<T>(&self, key: &str, value: Option<T>) -> Result<T, KindError> {
+        value.ok_or_else(|| {
+            KindError(format!(
+                "`{key}` is required for {} of kind \"{}\"",
+                self.what, self.name
+            ))
+        })
+    }
+}
+
+/// `[path]` as the union of its kinds' keys.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PathRaw {
+    kind: PathKind,
+    center_m: Option<[f64; 2]>,
+    radius_m: Option<f64>,
+    z_mean_m: Option<f64>,
+    z_amplitude_m: Option<f64>,
+    period_s: Option<f64>,
+    yaw_rad: Option<f64>,
+    start_m: Option<[f64; 3]>,
+    start_yaw_rad: Option<f64>,
+    piece: Option<Vec<PieceConfig>>,
+}
+
+impl TryFrom<PathRaw> for PathConfig {
+    type Error = KindError;
+
+    fn try_from(r: PathRaw) -> Result<Self, KindError> {
+        let present = [
+            ("center_m", r.center_m.is_some()),
+            ("radius_m", r.radius_m.is_some()),
+            ("z_mean_m", r.z_mean_m.is_some()),
+            ("z_amplitude_m", r.z_amplitude_m.is_some()),
+            ("period_s", r.period_s.is_some()),
+            ("yaw_rad", r.yaw_rad.is_some()),
+            ("start_m", r.start_m.is_some()),
+            ("start_yaw_rad", r.start_yaw_rad.is_some()),
+            ("piece", r.piece.is_some()),
+        ];
+        Ok(match r.kind {
+            PathKind::Circle => {
+                Kind {
+                    what: "a path",
+                    name: "circle",
+                    keys: &[
+                        "kind",
+                        "center_m",
+                        "radius_m",
+                        "z_mean_m",
+                        "z_amplitude_m",
+                        "period_s",
+                        "yaw_rad",
+                    ],
+                }
+                .only(&present)?;
+                let d = CircleConfig::default();
+                PathConfig::Circle(CircleConfig {
+                    center_m: r.center_m.unwrap_or(d.center_m),
+                    radius_m: r.radius_m.unwrap_or(d.radius_m),
+                    z_mean_m: r.z_mean_m.unwrap_or(d.z_mean_m),
+                    z_amplitude_m: r.z_amplitude_m.unwrap_or(d.z_amplitude_m),
+                    period_s: r.period_s.unwrap_or(d.period_s),
+                    yaw_rad: r.yaw_rad.unwrap_or(d.yaw_rad),
+                })
+            }
+            PathKind::Pieces => {
+                let kind = Kind {
+                    what: "a path",
+                    name: "pieces",
+                    keys: &["kind", "start_m", "start_yaw_rad", "piece"],
+                };
+                kind.only(&present)?;
+                PathConfig::Pieces(PiecesConfig {
+                    start_m: kind.required("start_m", r.start_m)?,
+                    start_yaw_rad: r.start_yaw_rad.unwrap_or(0.0),
+                    piece: r.piece.unwrap_or_default(),
+                })
+            }
+        })
+    }
+}
+
+/// `[[path.piece]]` as the union of its kinds' keys.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PieceRaw {
+    kind: PieceKind,
+    duration_s: f64,
+    yaw_rad: Option<f64>,
+    to_m: Option<[f64; 3]>,
+    center_m: Option<[f64; 2]>,
+    sweep_rad: Option<f64>,
+}
+
+impl TryFrom<PieceRaw> for PieceConfig {
+    type Error = KindError;
+
+    fn try_from(r: PieceRaw) -> Result<Self, KindError> {
+        let present = [
+            ("to_m", r.to_m.is_some()),
+            ("center_m", r.center_m.is_some()),
+            ("sweep_rad", r.sweep_rad.is_some()),
+        ];
+        let kind = |name, keys| Kind {
+            what: "a piece",
+            name,
+            keys,
+        };
+        const TO: &[&str] = &["kind", "duration_s", "yaw_rad", "to_m"];
+        let shape = match r.kind {
+            PieceKind::Hold => {
+                kind("hold", &["kind", "duration_s", "yaw_rad"]).only(&present)?;
+                PieceShape::Hold
+            }
+            PieceKind::Line | PieceKind::Step | PieceKind::Smooth => {
+                let k = kind(r.kind.name(), TO);
+                k.only(&present)?;
+                let to_m = k.required("to_m", r.to_m)?;
+                match r.kind {
+                    PieceKind::Line => PieceShape::Line { to_m },
+                    PieceKind::Step => PieceShape::Step { to_m },
+                    _ => PieceShape::Smooth { to_m },
+                }
+            }
+            PieceKind::Arc => {
+                let k = kind(
+                    "arc",
+                    &["kind", "duration_s", "yaw_rad", "center_m", "sweep_rad"],
+                );
+                k.only(&present)?;
+                PieceShape::Arc {
+                    center_m: k.required("center_m", r.center_m)?,
+                    sweep_rad: k.required("sweep_rad", r.sweep_rad)?,
+                }
+            }
+        };
+        Ok(PieceConfig {
+            shape,
+            duration_s: r.duration_s,
+            yaw_rad: r.yaw_rad,
+        })
+    }
+}
+
+/// `[[disturbance]]` as the union of its kinds' keys.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DisturbanceRaw {
+    channel: Channel,
+    kind: DisturbanceKind,
+    start_s: Option<f64>,
+    value: Option<f64>,
+    end_s: Option<f64>,
+    amplitude: Option<f64>,
+    frequency_hz: Option<f64>,
+    phase_rad: Option<f64>,
+}
+
+impl TryFrom<DisturbanceRaw> for DisturbanceConfig {
+    type Error = KindError;
+
+    fn try_from(r: DisturbanceRaw) -> Result<Self, KindError> {
+        let present = [
+            ("value", r.value.is_some()),
+            ("end_s", r.end_s.is_some()),
+            ("amplitude", r.amplitude.is_some()),
+            ("frequency_hz", r.frequency_hz.is_some()),
+            ("phase_rad", r.phase_rad.is_some()),
+        ];
+        let kind = |keys| Kind {
+            what: "a disturbance",
+            name: r.kind.name(),
+            keys,
+        };
+        let profile = match r.kind {
+            DisturbanceKind::Step => {
+                let k = kind(&["channel", "kind", "start_s", "value"]);
+                k.only(&present)?;
+                ProfileConfig::Step {
+                    value: k.required("value", r.value)?,
+                }
+            }
+            DisturbanceKind::Pulse => {
+                let k = kind(&["channel", "kind", "start_s", "value", "end_s"]);
+                k.only(&present)?;
+                ProfileConfig::Pulse {
+                    value: k.required("value", r.value)?,
+                    end_s: k.required("end_s", r.end_s)?,
+                }
+            }
+            DisturbanceKind::Sine => {
+                let k = kind(&[
+                    "channel",
+                    "kind",
+                    "start_s",
+                    "amplitude",
+                    "frequency_hz",
+                    "phase_rad",
+                    "end_s",
+                ]);
+                k.only(&present)?;
+                ProfileConfig::Sine {
+                    amplitude: k.required("amplitude", r.amplitude)?,
+                    frequency_hz: k.required("frequency_hz", r.frequency_hz)?,
+                    phase_rad: r.phase_rad.unwrap_or(0.0),
+                    end_s: r.end_s,
+                }
+            }
+        };
+        Ok(DisturbanceConfig {
+            channel: r.channel,
+            start_s: r.start_s.unwrap_or(0.0),
+            profile,
+        })
+    }
+}
+
+/// `[controller.filter]` as the union of its kinds' keys.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilterRaw {
+    kind: Option<FilterKindName>,
+    omega_rad_s: Option<f64>,
+}
+
+impl TryFrom<FilterRaw> for FilterConfig {
+    type Error = KindError;
+
+    fn try_from(r: FilterRaw) -> Result<Self, KindError> {
+        let present = [("omega_rad_s", r.omega_rad_s.is_some())];
+        Ok(match r.kind.unwrap_or_default() {
+            FilterKindName::ThirdOrder => FilterConfig::ThirdOrder {
+                omega_rad_s: r.omega_rad_s.unwrap_or(30.0),
+            },
+            FilterKindName::None => {
+                Kind {
+                    what: "a filter",
+                    name: "none",
+                    keys: &["kind"],
+                }
+                .only(&present)?;
+                FilterConfig::None
+            }
+        })
+    }
+}
+
+/// `[controller]` as the union of its kinds' keys.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ControllerRaw {
+    kind: Option<ControllerKind>,
+    integral_action: Option<bool>,
+    tilt_max_rad: Option<f64>,
+    thrust_min_n: Option<f64>,
+    thrust_max_n: Option<f64>,
+    anti_windup: Option<bool>,
+    filter: Option<FilterConfig>,
+    esspc: Option<EsspcTuning>,
+    hinf: Option<HinfTuning>,
+    backstepping: Option<BacksteppingGains>,
+}
+
+impl TryFrom<ControllerRaw> for ControllerConfig {
+    type Error = KindError;
+
+    fn try_from(r: ControllerRaw) -> Result<Self, KindError> {
+        let present = [
+            ("esspc", r.esspc.is_some()),
+            ("hinf", r.hinf.is_some()),
+            ("backstepping", r.backstepping.is_some()),
+        ];
+        let kind = r.kind.unwrap_or_default();
+        let law = match kind {
+            ControllerKind::MpcHinf => {
+                const KEYS: &[&str] = &[
+                    "kind",
+                    "integral_action",
+                    "tilt_max_rad",
+                    "thrust_min_n",
+                    "thrust_max_n",
+                    "anti_windup",
+                    "filter",
+                    "esspc",
+                    "hinf",
+                ];
+                Kind {
+                    what: "a controller",
+                    name: kind.name(),
+                    keys: KEYS,
+                }
+                .only(&present)?;
+                ControlLaw::MpcHinf {
+                    esspc: r.esspc.unwrap_or_default(),
+                    hinf: r.hinf.unwrap_or_default(),
+                }
+            }
+            ControllerKind::Backstepping => {
+                const KEYS: &[&str] = &[
+                    "kind",
+                    "integral_action",
+                    "tilt_max_rad",
+                    "thrust_min_n",
+                    "thrust_max_n",
+                    "anti_windup",
+                    "filter",
+                    "backstepping",
+                ];
+                Kind {
+                    what: "a controller",
+                    name: kind.name(),
+                    keys: KEYS,
+                }
+                .only(&present)?;
+                ControlLaw::Backstepping {
+                    backstepping: r.backstepping.unwrap_or_default(),
+                }
+            }
+        };
+        let d = ControllerConfig::default();
+        Ok(ControllerConfig {
+            integral_action: r.integral_action.unwrap_or(d.integral_action),
+            tilt_max_rad: r.tilt_max_rad.unwrap_or(d.tilt_max_rad),
+            thrust_min_n: r.thrust_min_n.unwrap_or(d.thrust_min_n),
+            thrust_max_n: r.thrust_max_n.unwrap_or(d.thrust_max_n),
+            anti_windup: r.anti_windup.unwrap_or(d.anti_windup),
+            filter: r.filter.unwrap_or_default(),
+            law,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+
+    fn scenario(extra: &str) -> Result<Scenario, toml::de::Error> {
+        toml::from_str(&format!(
+            "name = \"x\"\nduration_s = 1.0\n[path]\nkind = \"circle\"\n{extra}"
+        ))
+    }
+
+    #[test]
+    fn a_missing_kind_is_the_default_kind_where_there_is_one() {
+        let s =
+            scenario("[controller]\ntilt_max_rad = 0.4\n[controller.filter]\nomega_rad_s = 20.0\n")
+                .unwrap();
+        assert_eq!(s.controller.kind(), ControllerKind::MpcHinf);
+        assert_eq!(s.controller.tilt_max_rad, 0.4);
+        assert_eq!(
+            s.controller.filter,
+            FilterConfig::ThirdOrder { omega_rad_s: 20.0 }
+        );
+        // No [controller] at all: the defaults.
+        assert_eq!(
+            scenario("").unwrap().controller,
+            ControllerConfig::default()
+        );
+        // The tuning of the kind given is read.
+        let s = scenario("[controller]\nkind = \"backstepping\"\n[controller.backstepping]\nz = [1.0, 2.0, 3.0]\n")
+            .unwrap();
+        assert_eq!(s.controller.backstepping().unwrap().z, [1.0, 2.0, 3.0]);
+        assert!(s.controller.esspc().is_none());
+    }
+
+    #[test]
+    fn a_missing_kind_is_required_where_there_is_no_default() {
+        let e =
+            toml::from_str::<Scenario>("name = \"x\"\nduration_s = 1.0\n[path]\nradius_m = 1.0\n")
+                .unwrap_err();
+        assert!(e.message().contains("missing field `kind`"), "{e}");
+    }
+
+    #[test]
+    fn plant_kind_and_the_old_actuator_key_are_both_accepted() {
+        let s = scenario("[plant]\nkind = \"ideal\"\nactuator = \"ideal\"\n").unwrap();
+        assert_eq!(s.plant.kind, crate::scenario::PlantKind::Ideal);
+        let e = scenario("[plant]\nkind = \"rotor\"\n").unwrap_err();
+        assert!(e.message().contains("unknown variant `rotor`"), "{e}");
+    }
+
+    #[test]
+    fn a_key_of_another_kind_is_refused_naming_it() {
+        for (extra, key) in [
+            ("radius_m = 1.0\nstart_m = [0.0, 0.0, 1.0]\n", "start_m"),
+            ("[controller]\n[controller.backstepping]\n", "backstepping"),
+            ("[controller]\nkind = \"backstepping\"\n[controller.hinf]\n", "hinf"),
+            ("[controller.filter]\nkind = \"none\"\nomega_rad_s = 3.0\n", "omega_rad_s"),
+            (
+                "[[disturbance]]\nchannel = \"force_x\"\nkind = \"step\"\nvalue = 1.0\nfrequency_hz = 2.0\n",
+                "frequency_hz",
+            ),
+        ] {
+            let e = scenario(extra).unwrap_err();
+            assert!(
+                e.message().starts_with(&format!("`{key}` is not a key of")),
+                "{extra}: {e}"
+            );
+        }
+    }
+
+    #[test]
+    fn tables_written_back_read_back_the_same() {
+        let s = scenario(
+            "[[path.piece]]\n[controller.filter]\nkind = \"none\"\n[[disturbance]]\nchannel = \"torque_z\"\nkind = \"sine\"\namplitude = 1.0\nfrequency_hz = 0.5\n",
+        );
+        // A circle with pieces is refused; the rest is checked on a valid file below.
+        assert!(s.is_err());
+        let s = scenario(
+            "[controller]\nkind = \"backstepping\"\n[controller.filter]\nkind = \"none\"\n[[disturbance]]\nchannel = \"torque_z\"\nkind = \"sine\"\namplitude = 1.0\nfrequency_hz = 0.5\n",
+        )
+        .unwrap();
+        let text = toml::to_string(&s).unwrap();
+        assert_eq!(toml::from_str::<Scenario>(&text).unwrap(), s, "{text}");
+    }
+}

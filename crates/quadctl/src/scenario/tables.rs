@@ -97,8 +97,6 @@ crate::error::word_enum!(ActuatorKind { Ideal = "ideal" });
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct PlantConfig {
-    /// Which plant model (default `ideal`).
-    pub kind: PlantKind,
     /// 1 + δm.
     pub mass_scale: f64,
     /// 1 + δJ.
@@ -113,13 +111,15 @@ pub struct PlantConfig {
     pub thrust_max_n: f64,
     /// Body torque limits [N·m].
     pub torque_max_n_m: [f64; 3],
+    /// Which plant model (default `ideal`; last, so that a `plant = [...]` array is refused as
+    /// not a table rather than read as a kind).
+    pub kind: PlantKind,
 }
 
 impl Default for PlantConfig {
     fn default() -> Self {
         let a = ActuatorLimits::default();
         Self {
-            kind: PlantKind::Ideal,
             mass_scale: 1.0,
             inertia_scale: 1.0,
             cross_inertia_kg_m2: [2.0e-4, 4.0e-4, 3.0e-4],
@@ -127,6 +127,7 @@ impl Default for PlantConfig {
             thrust_min_n: a.thrust_min,
             thrust_max_n: a.thrust_max,
             torque_max_n_m: [a.torque_max.x, a.torque_max.y, a.torque_max.z],
+            kind: PlantKind::Ideal,
         }
     }
 }

@@ -332,15 +332,31 @@ impl ParamError {
     }
 
     /// The [`ConfigError`] of this parameter at the key `key(name)`, e.g.
-    /// `e.at(|n| format!("controller.hinf.{n}"))`.
-    pub fn at(self, key: impl FnOnce(&str) -> String) -> ConfigError {
-        ConfigError::new(key(&self.name), self.rule)
+    /// `e.at(|n| format!("controller.hinf.{n}"))`. A bound named after another parameter
+    /// (`must be <= horizon`) is renamed the same way.
+    pub fn at(self, key: impl Fn(&str) -> String) -> ConfigError {
+        let rule = match self.rule {
+            Rule::TooLarge {
+                value,
+                max,
+                max_name,
+            } if !max_name.contains(' ') => Rule::TooLarge {
+                value,
+                max,
+                max_name: key(&max_name),
+            },
+            rule => rule,
+        };
+        ConfigError::new(key(&self.name), rule)
     }
 
-    /// The same error with its name prefixed: `height` + `horizon` → `height.horizon`.
+    /// The same error with its name (and a bound named after a parameter) prefixed:
+    /// `height` + `horizon` → `height.horizon`.
     pub fn within(self, prefix: &str) -> Self {
+        let e = self.clone().at(|n| format!("{prefix}.{n}"));
         Self {
-            name: format!("{prefix}.{}", self.name),
+            name: e.key,
+            rule: e.rule,
             ..self
         }
     }

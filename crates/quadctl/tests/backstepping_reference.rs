@@ -259,5 +259,5 @@ fn integral_action_off_sets_lambda_to_zero_and_bad_gains_are_rejected() {
         ..BacksteppingGains::default()
     };
     let e = BacksteppingAttitude::new(&v, &bad, 0.001, IntegralAction::On).unwrap_err();
-    assert_eq!(e.key, "controller.backstepping.theta[0]");
+    assert_eq!(e.name, "theta[0]");
 }

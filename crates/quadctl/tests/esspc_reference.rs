@@ -148,7 +148,6 @@ impl Moves for Esspc {
 
 fn axis(integral: bool, horizon: usize, control_horizon: usize, terminal: Terminal) -> AxisMpc {
     AxisMpc::new(&AxisDesign {
-        key: "test",
         step: DT,
         integral,
         b_hover: DT * 9.81,
@@ -264,7 +263,6 @@ fn dare_solutions_satisfy_the_equation() {
     for integral in [true, false] {
         for b2 in [DT / 0.74, DT * 9.81] {
             let ax = AxisMpc::new(&AxisDesign {
-                key: "test",
                 step: DT,
                 integral,
                 b_hover: b2,
@@ -302,7 +300,6 @@ fn dare_solutions_satisfy_the_equation() {
 fn slow_sampling_dare_converges() {
     // Δt = 1 ms puts the open-loop poles at 1; the doubling algorithm still converges.
     let ax = AxisMpc::new(&AxisDesign {
-        key: "test",
         step: 0.001,
         integral: true,
         b_hover: 0.001 * 9.81,
@@ -328,31 +325,35 @@ fn bad_tunings_are_rejected_with_their_keys() {
     let mut t = EsspcTuning::default();
     t.xy.control_horizon = 11;
     let e = Esspc::new(&v, &t, &limits, DT, IntegralAction::On).unwrap_err();
-    assert_eq!(e.key, "controller.esspc.xy.control_horizon");
+    assert_eq!(e.name, "xy.control_horizon");
+    assert_eq!(
+        e.to_string(),
+        "xy.control_horizon: must be <= xy.horizon = 10, got 11"
+    );
     let mut t = EsspcTuning::default();
     t.height.horizon = 0;
     t.height.control_horizon = 0;
     assert_eq!(
         Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
-            .key,
-        "controller.esspc.height.horizon"
+            .name,
+        "height.horizon"
     );
     let mut t = EsspcTuning::default();
     t.height.r = 0.0;
     assert_eq!(
         Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
-            .key,
-        "controller.esspc.height.r"
+            .name,
+        "height.r"
     );
     let mut t = EsspcTuning::default();
     t.xy.q[1] = -1.0;
     assert_eq!(
         Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
-            .key,
-        "controller.esspc.xy.q[1]"
+            .name,
+        "xy.q[1]"
     );
     // No weight on position or velocity: the DARE has no stabilising solution.
     let mut t = EsspcTuning::default();
@@ -360,8 +361,8 @@ fn bad_tunings_are_rejected_with_their_keys() {
     assert_eq!(
         Esspc::new(&v, &t, &limits, DT, IntegralAction::On)
             .unwrap_err()
-            .key,
-        "controller.esspc.terminal"
+            .name,
+        "terminal"
     );
 }
 

@@ -24,7 +24,7 @@ use super::{
     PositionController,
 };
 use crate::control::reference::THRUST_DIVISOR_FLOOR;
-use crate::error::{check, ConfigError, ControlError};
+use crate::error::{check, ControlError, ParamError};
 use crate::model::kinematics::wrap_angle;
 use crate::model::{Measurement, VehicleParams};
 use crate::path::PathSample;
@@ -45,12 +45,15 @@ pub struct AxisGains {
 }
 
 impl AxisGains {
-    /// From `[c1, c2, lambda]`, validated (key `key`).
-    pub fn new(key: &str, g: [f64; 3]) -> Result<Self, ConfigError> {
+    /// From `[c1, c2, lambda]` of the coordinate `name` (`z`, `phi`), validated.
+    ///
+    /// # Errors
+    /// c₁ or c₂ not > 0, λ < 0, or not finite; the parameter is named `name[i]`.
+    pub fn new(name: &str, g: [f64; 3]) -> Result<Self, ParamError> {
         Ok(Self {
-            c1: check::positive(&format!("{key}[0]"), g[0])?,
-            c2: check::positive(&format!("{key}[1]"), g[1])?,
-            lambda: check::non_negative(&format!("{key}[2]"), g[2])?,
+            c1: check::positive(&format!("{name}[0]"), g[0])?,
+            c2: check::positive(&format!("{name}[1]"), g[1])?,
+            lambda: check::non_negative(&format!("{name}[2]"), g[2])?,
         })
     }
 
@@ -148,12 +151,18 @@ impl Default for BacksteppingGains {
 
 impl BacksteppingGains {
     /// The position gains [x, y, z], validated; λ = 0 without integral action.
-    pub fn position(&self, integral: bool) -> Result<[AxisGains; 3], ConfigError> {
+    ///
+    /// # Errors
+    /// The first bad gain, named `x[1]` etc.
+    pub fn position(&self, integral: bool) -> Result<[AxisGains; 3], ParamError> {
         axes([("x", self.x), ("y", self.y), ("z", self.z)], integral)
     }
 
     /// The attitude gains [φ, θ, ψ], validated; λ = 0 without integral action.
-    pub fn attitude(&self, integral: bool) -> Result<[AxisGains; 3], ConfigError> {
+    ///
+    /// # Errors
+    /// The first bad gain, named `phi[1]` etc.
+    pub fn attitude(&self, integral: bool) -> Result<[AxisGains; 3], ParamError> {
         axes(
             [("phi", self.phi), ("theta", self.theta), ("psi", self.psi)],
             integral,
@@ -161,10 +170,10 @@ impl BacksteppingGains {
     }
 }
 
-fn axes(named: [(&str, [f64; 3]); 3], integral: bool) -> Result<[AxisGains; 3], ConfigError> {
+fn axes(named: [(&str, [f64; 3]); 3], integral: bool) -> Result<[AxisGains; 3], ParamError> {
     let mut out = [AxisGains::default(); 3];
     for (slot, (name, values)) in out.iter_mut().zip(named) {
-        let g = AxisGains::new(&format!("controller.backstepping.{name}"), values)?;
+        let g = AxisGains::new(name, values)?;
         *slot = if integral { g } else { g.without_integral() };
     }
     Ok(out)
@@ -182,21 +191,23 @@ pub struct BacksteppingPosition {
 
 impl BacksteppingPosition {
     /// The position part for the design `vehicle`, updated every `step` = Δt [s].
+    ///
+    /// # Errors
+    /// A bad gain (`x[1]`, …), `step` not > 0 (`step`); bad vehicle or limits with their keys.
     pub fn new(
         vehicle: &VehicleParams,
         gains: &BacksteppingGains,
         limits: &CommandLimits,
         step: f64,
         integral: IntegralAction,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ParamError> {
         vehicle.validate()?;
         limits.validate()?;
         Ok(Self {
             vehicle: *vehicle,
             gains: gains.position(integral.enabled())?,
             limits: *limits,
-            chi: Integrator::new(step, integral)
-                .map_err(|e| e.at(|_| "timing.position_step_s".into()))?,
+            chi: Integrator::new(step, integral)?,
         })
     }
 
@@ -267,18 +278,20 @@ pub struct BacksteppingAttitude {
 
 impl BacksteppingAttitude {
     /// The attitude part for the design `vehicle`, updated every `h_att` [s].
+    ///
+    /// # Errors
+    /// A bad gain (`phi[1]`, …), `h_att` not > 0 (`step`); a bad vehicle with its keys.
     pub fn new(
         vehicle: &VehicleParams,
         gains: &BacksteppingGains,
         h_att: f64,
         integral: IntegralAction,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ParamError> {
         vehicle.validate()?;
         Ok(Self {
             inertia: vehicle.inertia,
             gains: gains.attitude(integral.enabled())?,
-            chi: Integrator::new(h_att, integral)
-                .map_err(|e| e.at(|_| "timing.attitude_step_s".into()))?,
+            chi: Integrator::new(h_att, integral)?,
         })
     }
 

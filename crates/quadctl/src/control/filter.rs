@@ -13,7 +13,7 @@
 //! Order within an inner update: **use, then advance** — the controller receives the state at
 //! t_k, then the filter is advanced to t_k + h_att with ηc(t_k) held.
 
-use crate::error::{check, ConfigError};
+use crate::error::{check, ParamError};
 use crate::model::kinematics::wrap_angle;
 use nalgebra::{Matrix3, RowVector3, Vector3};
 
@@ -66,11 +66,14 @@ pub struct AttitudeFilter {
 impl AttitudeFilter {
     /// A filter of `kind` updated every `h_att` [s]. Starts at rest at η = 0; call
     /// [`AttitudeFilter::reset`] with the measured attitude before a run.
-    pub fn new(kind: FilterKind, h_att: f64) -> Result<Self, ConfigError> {
-        check::positive("timing.attitude_step_s", h_att)?;
+    ///
+    /// # Errors
+    /// `h_att` (parameter `step`) or ωf (`omega`) not finite and > 0.
+    pub fn new(kind: FilterKind, h_att: f64) -> Result<Self, ParamError> {
+        check::positive("step", h_att)?;
         let (transition, input) = match kind {
             FilterKind::ThirdOrder { omega } => {
-                check::positive("controller.filter.omega_rad_s", omega)?;
+                check::positive("omega", omega)?;
                 Self::discretise(omega, h_att)
             }
             FilterKind::None => (Matrix3::zeros(), Vector3::zeros()),

@@ -19,7 +19,7 @@
 use super::filter::AttitudeReference;
 use super::integrator::{IntegralAction, Integrator};
 use super::{AttitudeController, AttitudeInput};
-use crate::error::{check, ConfigError, ControlError, ParamError};
+use crate::error::{check, ControlError, ParamError};
 use crate::model::kinematics::{attitude_error, EulerTrig};
 use crate::model::{RotationalModel, RotationalTerms, VehicleParams};
 use nalgebra::{Matrix3, Vector3};
@@ -152,21 +152,19 @@ impl HinfAttitude {
     /// A controller for the design `vehicle`, updated every `h_att` [s].
     ///
     /// # Errors
-    /// A bad vehicle (its own key), a bad tuning (`controller.hinf.*`), `h_att` not > 0
-    /// (`timing.attitude_step_s`).
+    /// A bad tuning (`w1` … `wu`, see [`HinfGains::new`]), `h_att` not > 0 (`step`); a bad
+    /// vehicle with its own key.
     pub fn new(
         vehicle: &VehicleParams,
         tuning: &HinfTuning,
         h_att: f64,
         integral: IntegralAction,
-    ) -> Result<Self, ConfigError> {
+    ) -> Result<Self, ParamError> {
         vehicle.validate()?;
         Ok(Self {
-            gains: HinfGains::new(tuning, integral)
-                .map_err(|e| e.at(|n| format!("controller.hinf.{n}")))?,
+            gains: HinfGains::new(tuning, integral)?,
             model: vehicle.rotational_model(),
-            sigma: Integrator::new(h_att, integral)
-                .map_err(|e| e.at(|_| "timing.attitude_step_s".into()))?,
+            sigma: Integrator::new(h_att, integral)?,
         })
     }
 

@@ -142,29 +142,43 @@ impl Scenario {
         let command_limits = c.limits()?;
         let (dt, h_att) = (timing.position_step(), timing.attitude_step());
         let integral = c.integral();
+        let position_key = param_key("timing.position_step_s");
+        let attitude_key = param_key("timing.attitude_step_s");
         let (position, attitude): (Box<dyn PositionController>, Box<dyn AttitudeController>) =
             match &c.law {
                 ControlLaw::MpcHinf { esspc, hinf } => (
-                    Box::new(Esspc::new(&vehicle, esspc, &command_limits, dt, integral)?),
-                    Box::new(HinfAttitude::new(&vehicle, hinf, h_att, integral)?),
+                    Box::new(
+                        Esspc::new(&vehicle, esspc, &command_limits, dt, integral)
+                            .map_err(|e| e.at(position_key("controller.esspc")))?,
+                    ),
+                    Box::new(
+                        HinfAttitude::new(&vehicle, hinf, h_att, integral)
+                            .map_err(|e| e.at(attitude_key("controller.hinf")))?,
+                    ),
                 ),
                 ControlLaw::Backstepping { backstepping } => (
-                    Box::new(BacksteppingPosition::new(
-                        &vehicle,
-                        backstepping,
-                        &command_limits,
-                        dt,
-                        integral,
-                    )?),
-                    Box::new(BacksteppingAttitude::new(
-                        &vehicle,
-                        backstepping,
-                        h_att,
-                        integral,
-                    )?),
+                    Box::new(
+                        BacksteppingPosition::new(
+                            &vehicle,
+                            backstepping,
+                            &command_limits,
+                            dt,
+                            integral,
+                        )
+                        .map_err(|e| e.at(position_key("controller.backstepping")))?,
+                    ),
+                    Box::new(
+                        BacksteppingAttitude::new(&vehicle, backstepping, h_att, integral)
+                            .map_err(|e| e.at(attitude_key("controller.backstepping")))?,
+                    ),
                 ),
             };
-        let filter = AttitudeFilter::new(c.filter.kind(), h_att)?;
+        let filter = AttitudeFilter::new(c.filter.kind(), h_att).map_err(|e| {
+            e.at(|n| match n {
+                "omega" => "controller.filter.omega_rad_s".into(),
+                _ => "timing.attitude_step_s".into(),
+            })
+        })?;
         Ok(Simulation {
             timing,
             plant,
@@ -175,6 +189,24 @@ impl Scenario {
             initial,
             limits,
             measure_control_time: true,
+        })
+    }
+}
+
+/// Maps the parameter names of a controller constructor ([`crate::error::ParamError`]) to the
+/// scenario's dotted keys: `step` is the loop's step key `step_key`, a name the constructor
+/// reports with a key of its own (the vehicle's and the command limits', validated before)
+/// stays, any other is a key of the controller's `table` (`w1` → `controller.hinf.w1`).
+fn param_key(step_key: &'static str) -> impl Fn(&'static str) -> Box<dyn Fn(&str) -> String> {
+    move |table| {
+        Box::new(move |name: &str| {
+            if name == "step" {
+                step_key.to_string()
+            } else if name.starts_with("vehicle.") || name.starts_with("controller.") {
+                name.to_string()
+            } else {
+                format!("{table}.{name}")
+            }
         })
     }
 }

@@ -21,7 +21,7 @@
 
 use super::dare::{solve_dare, DareError};
 use super::prediction::prediction_matrices;
-use crate::error::{check, ConfigError, ControlError, Rule};
+use crate::error::{check, ControlError, ParamError, Rule};
 use nalgebra::{Cholesky, DMatrix, DVector};
 
 /// `controller.esspc.terminal`: the terminal weight P of (S16).
@@ -43,9 +43,7 @@ pub const MAX_HORIZON: usize = 500;
 
 /// The design of one axis.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AxisDesign<'a> {
-    /// Key prefix for error messages, e.g. `controller.esspc.height`.
-    pub key: &'a str,
+pub struct AxisDesign {
     /// Δt [s].
     pub step: f64,
     /// Keep the integral state σ (3 states) or not (2 states).
@@ -84,21 +82,24 @@ pub struct AxisMpc {
 
 impl AxisMpc {
     /// Builds the axis: A, b, Q, P (DARE or 0), F, G₀, H₀, L₀.
-    pub fn new(d: &AxisDesign) -> Result<Self, ConfigError> {
-        let key = |k: &str| format!("{}.{k}", d.key);
+    ///
+    /// # Errors
+    /// `horizon` outside [1, [`MAX_HORIZON`]], `control_horizon` outside [1, horizon], or a
+    /// DARE without a stabilising solution (parameter `terminal`).
+    pub fn new(d: &AxisDesign) -> Result<Self, ParamError> {
         check::count_in(
-            &key("horizon"),
+            "horizon",
             d.horizon,
             1,
             MAX_HORIZON,
             "the largest supported horizon",
         )?;
         check::count_in(
-            &key("control_horizon"),
+            "control_horizon",
             d.control_horizon,
             1,
             d.horizon,
-            &key("horizon"),
+            "horizon",
         )?;
         let n = if d.integral { 3 } else { 2 };
         let dt = d.step;
@@ -123,14 +124,13 @@ impl AxisMpc {
                              {spectral_radius:.6})"
                         ),
                     };
-                    ConfigError::new(
-                        "controller.esspc.terminal",
+                    ParamError::new(
+                        "terminal",
                         Rule::Other(format!(
-                            "the DARE of {} {why} for q = {:?}, r = {r} and the model's \
-                             B = {} (from the vehicle and timing.position_step_s); check the \
+                            "the DARE {why} for q = {:?}, r = {r} and the model's \
+                             B = {} (from the vehicle and the position step); check the \
                              weights (position and velocity > 0) and the vehicle's parameters, \
                              or use terminal = \"none\"",
-                            d.key,
                             &d.q[..n],
                             crate::error::show(&d.b_hover)
                         )),

@@ -25,7 +25,7 @@ use super::integrator::{IntegralAction, Integrator};
 use super::inversion::position_command;
 use super::reference::{reference_inputs, ReferenceThrust};
 use super::{check_position_inputs, CommandLimits, PositionCommand, PositionController};
-use crate::error::{check, ConfigError, ControlError};
+use crate::error::{check, ControlError, ParamError};
 use crate::model::{Measurement, VehicleParams};
 use crate::path::PathSample;
 use nalgebra::{Vector2, Vector3};
@@ -119,40 +119,49 @@ impl Esspc {
     /// The controller for the design `vehicle`, updated every `step` = Δt [s].
     ///
     /// # Errors
-    /// The first bad value, with its key (`controller.esspc.height.horizon`, …).
+    /// The first bad parameter, named in the tuning's terms (`height.horizon`, `xy.q[1]`,
+    /// `terminal`, `step`); a bad vehicle or limits with their own keys.
     pub fn new(
         vehicle: &VehicleParams,
         tuning: &EsspcTuning,
         limits: &CommandLimits,
         step: f64,
         integral: IntegralAction,
-    ) -> Result<Self, ConfigError> {
-        let integral_action = integral.enabled();
+    ) -> Result<Self, ParamError> {
         vehicle.validate()?;
         limits.validate()?;
-        let step = check::positive("timing.position_step_s", step)?;
+        let step = check::positive("step", step)?;
         let h = &tuning.height;
-        check::non_negative_all("controller.esspc.height.q", &h.q)?;
-        check::positive("controller.esspc.height.r", h.r)?;
+        check::non_negative_all("height.q", &h.q)?;
+        check::positive("height.r", h.r)?;
         let xy = &tuning.xy;
-        check::non_negative_all("controller.esspc.xy.q", &xy.q)?;
-        check::positive_all("controller.esspc.xy.r", &xy.r)?;
+        check::non_negative_all("xy.q", &xy.q)?;
+        check::positive_all("xy.r", &xy.r)?;
+        // A horizon is a key of its loop; the terminal weight is one key for both loops.
+        let within = |prefix: &'static str| {
+            move |e: ParamError| {
+                if e.name == "terminal" {
+                    e
+                } else {
+                    e.within(prefix)
+                }
+            }
+        };
         let height = AxisMpc::new(&AxisDesign {
-            key: "controller.esspc.height",
             step,
-            integral: integral_action,
+            integral: integral.enabled(),
             b_hover: step / vehicle.mass,
             q: h.q,
             r: h.r,
             horizon: h.horizon,
             control_horizon: h.control_horizon,
             terminal: tuning.terminal,
-        })?;
+        })
+        .map_err(within("height"))?;
         let axis = |q: [f64; 3], r: f64| {
             AxisMpc::new(&AxisDesign {
-                key: "controller.esspc.xy",
                 step,
-                integral: integral_action,
+                integral: integral.enabled(),
                 b_hover: step * vehicle.gravity,
                 q,
                 r,
@@ -160,6 +169,7 @@ impl Esspc {
                 control_horizon: xy.control_horizon,
                 terminal: tuning.terminal,
             })
+            .map_err(within("xy"))
         };
         let q_x = [xy.q[0], xy.q[1], xy.q[2]];
         let q_y = [xy.q[3], xy.q[4], xy.q[5]];
@@ -176,8 +186,7 @@ impl Esspc {
             height,
             x_axis,
             y_axis,
-            sigma: Integrator::new(step, integral)
-                .map_err(|e| e.at(|_| "timing.position_step_s".into()))?,
+            sigma: Integrator::new(step, integral)?,
         })
     }
 

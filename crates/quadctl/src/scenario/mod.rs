@@ -10,7 +10,11 @@
 //! disturbances (the built-in scenario files, `scenarios/*.toml`, list the paper's gusts
 //! explicitly).
 
+#[cfg(feature = "toml")]
+pub mod builtin;
 pub mod disturbance;
+#[cfg(feature = "toml")]
+pub mod load;
 #[cfg(feature = "serde")]
 #[doc(hidden)]
 pub mod raw;

@@ -82,12 +82,6 @@ pub enum Rule {
         max: i64,
         max_name: String,
     },
-    /// A key that is required for this kind of table is missing.
-    #[error("is required {context}")]
-    Missing { context: String },
-    /// A key that has no meaning in this context (e.g. `radius_m` in a `pieces` path).
-    #[error("is not used {context}; remove it")]
-    NotAllowed { context: String },
     /// Any other rule, stated in words.
     #[error("{0}")]
     Other(String),

@@ -27,7 +27,7 @@ pub struct TiltCommand {
 }
 
 /// Scales ū to length sin(`tilt_max`) if longer, then inverts paper (43) with the measured yaw
-/// `psi` [rad]. A NaN in ū or ψ gives NaN angles (the simulator's `non_finite` check sees them).
+/// `psi` [rad]. A NaN in ū or ψ gives NaN angles (the guard of `position_command` refuses them).
 pub fn tilt_command(u_bar: Vector2<f64>, psi: f64, tilt_max: f64) -> TiltCommand {
     let limit = tilt_max.sin();
     let norm = u_bar.norm();

@@ -86,7 +86,7 @@ impl CommandLimits {
 
     /// U1 clamped to the limits, and whether the clamp was active (S19 step 1). A non-finite
     /// thrust becomes NaN, never a limit value (`f64::clamp` would turn +∞ into the maximum),
-    /// so it reaches the `non_finite` check.
+    /// so it reaches the finiteness guard of (S19) (a `controller_error`).
     #[inline]
     pub fn clamp_thrust(&self, thrust: f64) -> (f64, bool) {
         if !thrust.is_finite() {
@@ -113,7 +113,7 @@ pub struct PositionCommand {
 }
 
 /// Refuses a non-finite measurement or path sample: a position controller never computes on a
-/// NaN (the simulator ends the run `non_finite`).
+/// NaN (the simulator ends the run `controller_error`).
 pub(crate) fn check_position_inputs(
     controller: &'static str,
     m: &Measurement,
@@ -171,7 +171,7 @@ pub struct AttitudeInput {
 
 impl AttitudeInput {
     /// A NaN or ∞ in the measurement or the reference is refused: a controller never computes on
-    /// it (the simulator ends the run `non_finite`).
+    /// it (the simulator ends the run `controller_error`).
     pub fn check_finite(&self, controller: &'static str) -> Result<(), ControlError> {
         let bad = |v: &Vector3<f64>| !v.iter().all(|x| x.is_finite());
         let what = if bad(&self.eta) {

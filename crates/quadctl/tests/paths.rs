@@ -175,16 +175,16 @@ fn the_path_holds_its_end_after_the_last_piece() {
 #[test]
 fn bad_pieces_are_rejected_with_their_keys() {
     let start = Vector3::new(0.5, 0.0, 1.0);
-    let err = |pieces: &[PieceConfig]| Pieces::new(start, 0.0, pieces, H).unwrap_err().key;
+    let err = |pieces: &[PieceConfig]| Pieces::new(start, 0.0, pieces, H).unwrap_err().name;
     // A key missing or foreign to a piece's kind cannot be written here (the types hold only
     // the keys of their kind); reading a file refuses it (the CLI's tests).
     assert_eq!(
         err(&[piece(PieceShape::Hold, 1.0), piece(PieceShape::Hold, 0.0)]),
-        "path.piece[1].duration_s"
+        "piece[1].duration_s"
     );
     assert_eq!(
         err(&[piece(PieceShape::Hold, 1.0005)]),
-        "path.piece[0].duration_s"
+        "piece[0].duration_s"
     );
     assert_eq!(
         err(&[piece(
@@ -194,7 +194,7 @@ fn bad_pieces_are_rejected_with_their_keys() {
             },
             1.0,
         )]),
-        "path.piece[0].center_m"
+        "piece[0].center_m"
     );
     assert_eq!(
         err(&[piece(
@@ -203,10 +203,7 @@ fn bad_pieces_are_rejected_with_their_keys() {
             },
             1.0,
         )]),
-        "path.piece[0].to_m[0]"
+        "piece[0].to_m[0]"
     );
-    assert_eq!(
-        Pieces::new(start, 0.0, &[], H).unwrap_err().key,
-        "path.piece"
-    );
+    assert_eq!(Pieces::new(start, 0.0, &[], H).unwrap_err().name, "piece");
 }

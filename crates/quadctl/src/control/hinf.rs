@@ -53,15 +53,15 @@ impl Default for HinfTuning {
     }
 }
 
-/// The validated, immutable gains of (S21).
+/// The validated, immutable gains of (S21) (built by [`HinfGains::new`] only).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct HinfGains {
     /// a = √(ω2² + 2 ω1 ω3) / ω1 [1/s].
-    pub a: f64,
+    a: f64,
     /// b = ω3 / ω1 [1/s²]; 0 without integral action.
-    pub b: f64,
+    b: f64,
     /// ωu⁻².
-    pub wu_inv2: f64,
+    wu_inv2: f64,
 }
 
 /// The linear gains of the K-form (S22) at one (η, η̇).
@@ -105,6 +105,21 @@ impl HinfGains {
             }
         }
         Ok(gains)
+    }
+
+    /// a = √(ω2² + 2 ω1 ω3) / ω1 [1/s].
+    pub fn a(&self) -> f64 {
+        self.a
+    }
+
+    /// b = ω3 / ω1 [1/s²]; 0 without integral action.
+    pub fn b(&self) -> f64 {
+        self.b
+    }
+
+    /// ωu⁻² [–].
+    pub fn wu_inv2(&self) -> f64 {
+        self.wu_inv2
     }
 
     /// The K-form gains (S22) for these M and C; `None` if M is singular.

@@ -7,24 +7,24 @@
 //! The paper's: cx = cy = 0, r = 0.5 m, z = 3 − 2 cos(πt/20) m, ψ = 0.
 
 use super::{Path, PathSample};
-use crate::error::{check, ConfigError};
+use crate::error::{check, ParamError};
 use nalgebra::Vector3;
 
-/// A circle in x–y with a sinusoidal height.
+/// A validated circle in x–y with a sinusoidal height (built by [`Circle::new`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Circle {
     /// Centre [cx, cy] [m].
-    pub center: [f64; 2],
+    center: [f64; 2],
     /// Radius r [m].
-    pub radius: f64,
+    radius: f64,
     /// Mean height [m].
-    pub z_mean: f64,
+    z_mean: f64,
     /// Height amplitude [m].
-    pub z_amplitude: f64,
+    z_amplitude: f64,
     /// Period [s].
-    pub period: f64,
+    period: f64,
     /// Constant yaw ψr [rad].
-    pub yaw: f64,
+    yaw: f64,
 }
 
 impl Circle {
@@ -40,14 +40,59 @@ impl Circle {
         }
     }
 
-    /// Checks the keys of a `circle` path.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        check::finite_all("path.center_m", &self.center)?;
-        check::non_negative("path.radius_m", self.radius)?;
-        check::finite("path.z_mean_m", self.z_mean)?;
-        check::finite("path.z_amplitude_m", self.z_amplitude)?;
-        check::positive("path.period_s", self.period)?;
-        check::finite("path.yaw_rad", self.yaw).map(|_| ())
+    /// The circle of centre `center` [m], radius `radius` ≥ 0 [m], mean height `z_mean` [m],
+    /// height amplitude `z_amplitude` [m], period `period` > 0 [s] and yaw `yaw` [rad].
+    ///
+    /// # Errors
+    /// A value that is not finite, a negative radius, a period not > 0; the parameter is named
+    /// as here (`radius`, `center[1]`).
+    pub fn new(
+        center: [f64; 2],
+        radius: f64,
+        z_mean: f64,
+        z_amplitude: f64,
+        period: f64,
+        yaw: f64,
+    ) -> Result<Self, ParamError> {
+        check::finite_all("center", &center)?;
+        Ok(Self {
+            center,
+            radius: check::non_negative("radius", radius)?,
+            z_mean: check::finite("z_mean", z_mean)?,
+            z_amplitude: check::finite("z_amplitude", z_amplitude)?,
+            period: check::positive("period", period)?,
+            yaw: check::finite("yaw", yaw)?,
+        })
+    }
+
+    /// Centre [cx, cy] [m].
+    pub fn center(&self) -> [f64; 2] {
+        self.center
+    }
+
+    /// Radius r [m].
+    pub fn radius(&self) -> f64 {
+        self.radius
+    }
+
+    /// Mean height [m].
+    pub fn z_mean(&self) -> f64 {
+        self.z_mean
+    }
+
+    /// Height amplitude [m].
+    pub fn z_amplitude(&self) -> f64 {
+        self.z_amplitude
+    }
+
+    /// Period [s].
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// Constant yaw ψr [rad].
+    pub fn yaw(&self) -> f64 {
+        self.yaw
     }
 }
 

@@ -90,12 +90,12 @@ impl Default for CircleConfig {
     fn default() -> Self {
         let c = Circle::paper();
         Self {
-            center_m: c.center,
-            radius_m: c.radius,
-            z_mean_m: c.z_mean,
-            z_amplitude_m: c.z_amplitude,
-            period_s: c.period,
-            yaw_rad: c.yaw,
+            center_m: c.center(),
+            radius_m: c.radius(),
+            z_mean_m: c.z_mean(),
+            z_amplitude_m: c.z_amplitude(),
+            period_s: c.period(),
+            yaw_rad: c.yaw(),
         }
     }
 }
@@ -129,23 +129,32 @@ impl PathConfig {
     pub fn build(&self, h: f64) -> Result<Box<dyn Path>, ConfigError> {
         match self {
             PathConfig::Circle(c) => {
-                let circle = Circle {
-                    center: c.center_m,
-                    radius: c.radius_m,
-                    z_mean: c.z_mean_m,
-                    z_amplitude: c.z_amplitude_m,
-                    period: c.period_s,
-                    yaw: c.yaw_rad,
-                };
-                circle.validate()?;
+                let circle = Circle::new(
+                    c.center_m,
+                    c.radius_m,
+                    c.z_mean_m,
+                    c.z_amplitude_m,
+                    c.period_s,
+                    c.yaw_rad,
+                )
+                .map_err(|e| {
+                    e.at(|n| {
+                        // `center[1]` → `path.center_m[1]`: the file's keys carry their unit.
+                        let (base, index) = n.split_at(n.find('[').unwrap_or(n.len()));
+                        let key = match base {
+                            "center" | "radius" | "z_mean" | "z_amplitude" => format!("{base}_m"),
+                            "period" => "period_s".into(),
+                            _ => "yaw_rad".into(),
+                        };
+                        format!("path.{key}{index}")
+                    })
+                })?;
                 Ok(Box::new(circle))
             }
-            PathConfig::Pieces(p) => Ok(Box::new(Pieces::new(
-                Vector3::from(p.start_m),
-                p.start_yaw_rad,
-                &p.piece,
-                h,
-            )?)),
+            PathConfig::Pieces(p) => Ok(Box::new(
+                Pieces::new(Vector3::from(p.start_m), p.start_yaw_rad, &p.piece, h)
+                    .map_err(|e| e.at(|n| format!("path.{n}")))?,
+            )),
         }
     }
 }

@@ -12,7 +12,7 @@
 
 use super::{Path, PathSample};
 use crate::error::check;
-use crate::error::{ConfigError, Rule};
+use crate::error::{ParamError, Rule};
 use crate::grid;
 use nalgebra::{Vector2, Vector3};
 
@@ -188,18 +188,22 @@ impl Shape {
 
 impl Pieces {
     /// Builds the path from `start` [m] and `start_yaw` [rad]; durations are checked against the
-    /// plant step `h` [s]. Errors name `path.piece[i].<key>`.
+    /// plant step `h` [s].
+    ///
+    /// # Errors
+    /// The first bad value, named relative to the `[path]` table (`piece[2].duration_s`,
+    /// `start_m[0]`; the scenario prefixes `path.`).
     pub fn new(
         start: Vector3<f64>,
         start_yaw: f64,
         configs: &[PieceConfig],
         h: f64,
-    ) -> Result<Self, ConfigError> {
-        check::finite_all("path.start_m", start.as_slice())?;
-        check::finite("path.start_yaw_rad", start_yaw)?;
+    ) -> Result<Self, ParamError> {
+        check::finite_all("start_m", start.as_slice())?;
+        check::finite("start_yaw_rad", start_yaw)?;
         if configs.is_empty() {
-            return Err(ConfigError::new(
-                "path.piece",
+            return Err(ParamError::new(
+                "piece",
                 Rule::Other("a path of kind \"pieces\" needs at least one [[path.piece]]".into()),
             ));
         }
@@ -208,11 +212,11 @@ impl Pieces {
         let mut yaw = start_yaw;
         let mut steps_so_far: u64 = 0;
         for (i, c) in configs.iter().enumerate() {
-            let key = |k: &str| format!("path.piece[{i}].{k}");
+            let key = |k: &str| format!("piece[{i}].{k}");
             check::positive(&key("duration_s"), c.duration_s)?;
             let n = grid::steps(&key("duration_s"), c.duration_s, h, "timing.plant_step_s")?;
             if n == 0 {
-                return Err(ConfigError::new(
+                return Err(ParamError::new(
                     key("duration_s"),
                     Rule::Other(format!(
                         "must be at least one plant step ({h} s), got {}",
@@ -223,7 +227,7 @@ impl Pieces {
             if let Some(y) = c.yaw_rad {
                 yaw = check::finite(&key("yaw_rad"), y)?;
             }
-            let to = |to_m: &[f64; 3]| -> Result<Vector3<f64>, ConfigError> {
+            let to = |to_m: &[f64; 3]| -> Result<Vector3<f64>, ParamError> {
                 check::finite_all(&key("to_m"), to_m)?;
                 Ok(Vector3::from(*to_m))
             };
@@ -248,7 +252,7 @@ impl Pieces {
                     let offset = point.xy() - center;
                     let radius = offset.norm();
                     if radius <= 1e-9 {
-                        return Err(ConfigError::new(
+                        return Err(ParamError::new(
                             key("center_m"),
                             Rule::Other(format!(
                                 "the arc starts where the previous piece ends, ({}, {}), which is \

@@ -4,7 +4,7 @@
 use quadctl::campaign::draws::{End, Support};
 use quadctl::campaign::{CampaignSpec, Source, Value};
 use quadctl::model::{PlantParams, VehicleParams};
-use quadctl::scenario::Scenario;
+use quadctl::scenario::{ProfileConfig, Scenario};
 
 const PAPER_MC: &str = include_str!("../../../campaigns/paper-mc.toml");
 const CIRCLE: &str = include_str!("../../../scenarios/circle.toml");
@@ -90,9 +90,13 @@ fn the_gusts_varied_are_the_same_in_both_bases() {
                 c.plan.varied()[value].key,
                 format!("disturbance[{g}].value")
             );
-            assert_eq!(Some(*mean), d.value, "{name}: gust {g}");
+            let gust = match d.profile {
+                ProfileConfig::Step { value } | ProfileConfig::Pulse { value, .. } => Some(value),
+                ProfileConfig::Sine { .. } => None,
+            };
+            assert_eq!(Some(*mean), gust, "{name}: gust {g}");
             let (l, h) = interval(&c.plan.support(value + 1).unwrap()).unwrap();
-            let start = d.start_s.unwrap();
+            let start = d.start_s;
             assert_eq!((l + h) / 2.0, start, "{name}: gust {g} onset");
             assert!(l >= 0.0 && h < scenario.duration_s, "{name}: gust {g}");
         }

@@ -17,6 +17,7 @@ use quadctl::model::allocation::{AllocationMode, Allocator};
 use quadctl::model::presets::VehiclePreset;
 use quadctl::model::rotors::RotorPlant;
 use quadctl::model::{Channel, PlantModel, RotorVehicle};
+use quadctl::scenario::ProfileConfig;
 use quadctl::sim::Simulation;
 use quadctl::wind::{dryden::W20_LIGHT, DrydenParams, WindField, WindSpec};
 
@@ -46,7 +47,10 @@ fn fly(delta: f64, seed: u64) -> Flight {
             Channel::TorqueX | Channel::TorqueY => 0.2,
             Channel::TorqueZ => 0.05,
         };
-        d.value = Some(scaled);
+        match &mut d.profile {
+            ProfileConfig::Step { value } | ProfileConfig::Pulse { value, .. } => *value = scaled,
+            ProfileConfig::Sine { amplitude, .. } => *amplitude = scaled,
+        }
     }
     let mut sim: Simulation = scenario.build().unwrap();
     let ideal = sim.run();

@@ -7,6 +7,7 @@
 mod common;
 
 use quadctl::control::esspc::{ConstraintSettings, Constraints, QpSolverKind};
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeFilter, Cascade, CommandLimits, Esspc, HinfAttitude, PositionCommand,
     PositionController,
@@ -95,11 +96,10 @@ fn esspc(s: &Scenario, constraints: Option<&ConstraintSettings>) -> Esspc {
     let c = &s.controller;
     let e = Esspc::new(
         &s.vehicle.params().unwrap(),
-        &c.esspc,
+        c.esspc().expect("an mpc-hinf controller"),
         &c.limits().unwrap(),
         s.timing.position_step_s,
-        c.integral_action,
-        c.anti_windup,
+        IntegralAction::new(c.integral_action, c.anti_windup),
     )
     .unwrap();
     match constraints {
@@ -115,8 +115,13 @@ fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
     let vehicle = s.vehicle.params().unwrap();
     let h_att = s.timing.attitude_step_s;
     let c = &s.controller;
-    let attitude =
-        HinfAttitude::new(&vehicle, &c.hinf, h_att, c.integral_action, c.anti_windup).unwrap();
+    let attitude = HinfAttitude::new(
+        &vehicle,
+        c.hinf().expect("an mpc-hinf controller"),
+        h_att,
+        IntegralAction::new(c.integral_action, c.anti_windup),
+    )
+    .unwrap();
     let filter = AttitudeFilter::new(c.filter.kind(), h_att).unwrap();
     let pair = Pair {
         flown,
@@ -124,7 +129,7 @@ fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
         limits: c.limits().unwrap(),
         log: Arc::clone(&log),
     };
-    sim.controller = Cascade::new(Box::new(pair), filter, Box::new(attitude));
+    sim.controller = Box::new(Cascade::new(Box::new(pair), filter, Box::new(attitude)));
     sim.measure_control_time = false;
     let out = sim.run();
     assert_eq!(out.termination, Termination::Completed);

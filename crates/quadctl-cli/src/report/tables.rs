@@ -88,10 +88,10 @@ impl Results<'_> {
     /// Which backstepping gains the comparison used.
     pub fn backstepping_tuning(&self) -> String {
         match self.stretches() {
-            Some((_, b)) if b.scenario.controller.backstepping == BacksteppingGains::default() => {
+            Some((_, b)) if b.scenario.controller.backstepping() == Some(&BacksteppingGains::default()) => {
                 "gain-matched defaults of `docs/control.md` (S23) (same linear feedback at hover as the cascade)".into()
             }
-            Some((_, b)) => format!("user-set gains {:?}", b.scenario.controller.backstepping),
+            Some((_, b)) => format!("user-set gains {:?}", b.scenario.controller.backstepping()),
             None => "not run".into(),
         }
     }

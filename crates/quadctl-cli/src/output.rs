@@ -3,6 +3,7 @@
 //! times, which it does not (`docs/simulation.md`).
 
 use anyhow::{Context, Result};
+use quadctl::control::esspc::{QpMetrics, QpSolveTimes, QpStats};
 use quadctl::metrics::{ControlTime, Metrics};
 use quadctl::scenario::Scenario;
 use quadctl::sim::{RunOutput, Termination, TraceRow};
@@ -152,13 +153,18 @@ struct MetricsFile<'a> {
     termination: TerminationJson,
     #[serde(flatten)]
     metrics: &'a Metrics,
+    /// The QP statistics (constrained.md §3), with `constraints = "qp"` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    qp: Option<QpMetrics>,
 }
 
-/// The JSON text of `metrics.json`.
+/// The JSON text of `metrics.json`; `qp`: the run's QP statistics, if it solved QPs (only
+/// their reproducible part is written).
 pub fn metrics_json(
     scenario: &Scenario,
     termination: &Termination,
     metrics: &Metrics,
+    qp: Option<&QpStats>,
 ) -> Result<String> {
     let termination = match termination {
         Termination::Completed => TerminationJson::Completed,
@@ -177,6 +183,7 @@ pub fn metrics_json(
         controller: scenario.controller.kind().name(),
         termination,
         metrics,
+        qp: qp.map(QpStats::metrics),
     };
     Ok(serde_json::to_string_pretty(&file)? + "\n")
 }
@@ -195,10 +202,13 @@ struct TimingFile<'a> {
     controller: &'a str,
     control_time_us: &'a ControlTime,
     timed_updates: TimedUpdates,
+    /// Wall-clock QP solve times per loop [µs] (constrained.md §3), with `qp` only.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    qp_solve_time_us: Option<QpSolveTimes>,
 }
 
-/// The JSON text of `timing.json`: median and p99 of one position / attitude update [µs] and
-/// how many updates were timed.
+/// The JSON text of `timing.json`: median and p99 of one position / attitude update [µs], how
+/// many updates were timed, and the QP solve times of a run that solved QPs.
 pub fn timing_json(scenario: &Scenario, run: &RunOutput, times: &ControlTime) -> Result<String> {
     let file = TimingFile {
         scenario: &scenario.name,
@@ -208,6 +218,7 @@ pub fn timing_json(scenario: &Scenario, run: &RunOutput, times: &ControlTime) ->
             position: run.control_times.position_us.len(),
             attitude: run.control_times.attitude_us.len(),
         },
+        qp_solve_time_us: run.qp_stats.as_ref().map(QpStats::solve_times),
     };
     Ok(serde_json::to_string_pretty(&file)? + "\n")
 }
@@ -240,7 +251,7 @@ pub fn write_run(
     };
     write(
         "metrics.json",
-        metrics_json(scenario, &run.termination, metrics)?,
+        metrics_json(scenario, &run.termination, metrics, run.qp_stats.as_ref())?,
     )?;
     write("timing.json", timing_json(scenario, run, times)?)?;
     write("scenario.toml", scenario_toml(scenario)?)?;

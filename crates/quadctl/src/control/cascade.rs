@@ -78,4 +78,9 @@ impl Controller for Cascade {
     fn attitude_reference(&self) -> AttitudeReference {
         self.filter.current()
     }
+
+    /// The position controller's.
+    fn qp_stats(&self) -> Option<super::esspc::QpStats> {
+        self.position.qp_stats()
+    }
 }

@@ -154,6 +154,12 @@ pub trait PositionController: Send {
         measurement: &Measurement,
         reference: &PathSample,
     ) -> Result<PositionCommand, ControlError>;
+
+    /// The QP statistics since the last reset, for a controller that solves QPs (the E-SSPC
+    /// with `constraints = "qp"`, (S30)–(S32)); `None` otherwise.
+    fn qp_stats(&self) -> Option<esspc::QpStats> {
+        None
+    }
 }
 
 /// What an attitude controller receives at one inner update.
@@ -231,4 +237,10 @@ pub trait Controller: Send + std::fmt::Debug {
 
     /// The attitude reference of the next inner update (logged on rows without one).
     fn attitude_reference(&self) -> AttitudeReference;
+
+    /// The QP statistics of the run so far (S30)–(S32) — the simulator puts them in its
+    /// [`crate::sim::RunOutput`] —; `None` for a controller that solves no QP.
+    fn qp_stats(&self) -> Option<esspc::QpStats> {
+        None
+    }
 }

@@ -8,6 +8,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "stretches",
         include_str!("../../../../scenarios/stretches.toml"),
     ),
+    (
+        "saturation",
+        include_str!("../../../../scenarios/saturation.toml"),
+    ),
 ];
 
 /// The text of the built-in scenario `name`.

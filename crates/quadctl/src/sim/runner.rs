@@ -15,6 +15,7 @@
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
 use super::trace::{Trace, TraceRow};
+use crate::control::esspc::QpStats;
 use crate::control::{AttitudeReference, Controller, PositionCommand};
 use crate::error::ControlError;
 use crate::model::kinematics::wrap_angle;
@@ -73,6 +74,9 @@ pub struct RunOutput {
     pub control_times: ControlTimes,
     /// The rates the run used.
     pub timing: Timing,
+    /// The controller's QP statistics (S30)–(S32), `None` unless it solves QPs
+    /// ([`crate::control::Controller::qp_stats`]).
+    pub qp_stats: Option<QpStats>,
 }
 
 /// The commands in force.
@@ -229,6 +233,7 @@ impl Simulation {
             termination,
             control_times,
             timing: self.timing,
+            qp_stats: self.controller.qp_stats(),
         }
     }
 

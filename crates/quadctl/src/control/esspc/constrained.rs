@@ -48,8 +48,6 @@ pub const MAX_QP_ITERATIONS: usize = 10_000;
 
 /// `controller.esspc.constraints`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Constraints {
     /// The unconstrained minimiser (S17) and the clamp (S19) (the paper).
     #[default]
@@ -58,10 +56,13 @@ pub enum Constraints {
     Qp,
 }
 
+crate::error::word_enum!(Constraints {
+    None = "none",
+    Qp = "qp",
+});
+
 /// `controller.esspc.qp_solver` (S32).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum QpSolverKind {
     /// The dense dual active-set method (Goldfarb–Idnani), warm-started.
     #[default]
@@ -69,6 +70,11 @@ pub enum QpSolverKind {
     /// The `clarabel` interior-point solver (the reference; allocates per solve).
     Clarabel,
 }
+
+crate::error::word_enum!(QpSolverKind {
+    ActiveSet = "active-set",
+    Clarabel = "clarabel",
+});
 
 /// The constraint settings of the E-SSPC (S30–S32), validated by [`Self::validate`].
 #[derive(Debug, Clone, PartialEq)]

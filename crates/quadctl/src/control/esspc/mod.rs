@@ -94,7 +94,7 @@ impl Default for XyTuning {
 }
 
 /// `[controller.esspc]`.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
 pub struct EsspcTuning {
@@ -106,6 +106,52 @@ pub struct EsspcTuning {
     pub height: HeightTuning,
     /// The x–y loop.
     pub xy: XyTuning,
+    /// `none` ((S17) and the (S19) clamp) or `qp` (the condensed QP (S30)).
+    pub constraints: Constraints,
+    /// The QP solver (S32).
+    pub qp_solver: QpSolverKind,
+    /// Faces of the tilt polygon (S31), 4–64.
+    pub tilt_faces: usize,
+    /// Largest thrust rate [N/s] (S31); unset: no rate rows.
+    pub thrust_rate_max_n_s: Option<f64>,
+    /// Largest rate of each component of ū [1/s] (S31); unset: no rate rows.
+    pub tilt_rate_max_s: Option<f64>,
+    /// Iteration cap of the QP solver (S32), ≥ 1.
+    pub qp_max_iterations: usize,
+}
+
+impl Default for EsspcTuning {
+    /// The paper's tuning (§6), DARE terminal weight, `paper` reference thrust, no constraints
+    /// in the optimisation (the defaults of [`ConstraintSettings`]).
+    fn default() -> Self {
+        let k = ConstraintSettings::default();
+        Self {
+            terminal: Terminal::default(),
+            reference_thrust: ReferenceThrust::default(),
+            height: HeightTuning::default(),
+            xy: XyTuning::default(),
+            constraints: k.constraints,
+            qp_solver: k.qp_solver,
+            tilt_faces: k.tilt_faces,
+            thrust_rate_max_n_s: k.thrust_rate_max_n_s,
+            tilt_rate_max_s: k.tilt_rate_max_s,
+            qp_max_iterations: k.qp_max_iterations,
+        }
+    }
+}
+
+impl EsspcTuning {
+    /// The constraint keys of the tuning as [`ConstraintSettings`] (S30–S32).
+    pub fn constraint_settings(&self) -> ConstraintSettings {
+        ConstraintSettings {
+            constraints: self.constraints,
+            qp_solver: self.qp_solver,
+            tilt_faces: self.tilt_faces,
+            thrust_rate_max_n_s: self.thrust_rate_max_n_s,
+            tilt_rate_max_s: self.tilt_rate_max_s,
+            qp_max_iterations: self.qp_max_iterations,
+        }
+    }
 }
 
 /// The E-SSPC position controller (height + x–y), with its integrals.
@@ -131,7 +177,8 @@ impl Esspc {
     ///
     /// # Errors
     /// The first bad parameter, named in the tuning's terms (`height.horizon`, `xy.q[1]`,
-    /// `terminal`, `step`); a bad vehicle or limits with their own keys.
+    /// `terminal`, `step`); a bad vehicle or limits with their own keys; a bad constraint
+    /// setting with its full key (`controller.esspc.tilt_faces`, (S31)–(S32)).
     pub fn new(
         vehicle: &VehicleParams,
         tuning: &EsspcTuning,
@@ -190,7 +237,7 @@ impl Esspc {
         } else {
             Some(axis(q_y, xy.r[1])?)
         };
-        Ok(Self {
+        let unconstrained = Self {
             vehicle: *vehicle,
             reference_thrust: tuning.reference_thrust,
             limits: *limits,
@@ -200,7 +247,9 @@ impl Esspc {
             sigma: Integrator::new(step, integral)?,
             step,
             constrained: None,
-        })
+        };
+        // The constraint keys are named in full (`controller.esspc.tilt_faces`).
+        Ok(unconstrained.with_constraints(&tuning.constraint_settings())?)
     }
 
     /// The same controller with the constraint settings of (S30–S32): with
@@ -306,6 +355,10 @@ impl Esspc {
 }
 
 impl PositionController for Esspc {
+    fn qp_stats(&self) -> Option<QpStats> {
+        Esspc::qp_stats(self)
+    }
+
     fn reset(&mut self) {
         self.sigma.reset();
         if let Some(c) = &mut self.constrained {

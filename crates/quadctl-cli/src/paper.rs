@@ -104,8 +104,10 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         })
         .collect::<Result<Vec<_>, Failure>>()?;
 
+    let constraint_scenarios = report::constraints::scenarios(sets).map_err(failure)?;
+
     let figure_count = 12;
-    let progress = Progress::new(grid.len() + figure_count + 1);
+    let progress = Progress::new(grid.len() + figure_count + 1 + report::constraints::STEPS);
     let done = std::sync::atomic::AtomicUsize::new(0);
     let tick = |what: String| {
         let n = done.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
@@ -159,6 +161,9 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         })
         .collect::<Result<Vec<()>, Failure>>()?;
 
+    let constraints =
+        report::constraints::run(constraint_scenarios, &dir, &tick).map_err(failure)?;
+
     let command = std::iter::once("quadctl paper".to_string())
         .chain(sets.iter().map(|s| format!("--set {s}")))
         .collect::<Vec<_>>()
@@ -167,6 +172,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         runs: &finished,
         figures: &captions,
         command,
+        constraints: Some(&constraints),
     };
     report::write(&dir, &results).map_err(failure)?;
     tick("report".into());

@@ -116,7 +116,8 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "svg"))
         .collect();
-    assert_eq!((pngs.len(), svgs.len()), (12, 12));
+    // The paper's 12 and the 3 of "Beyond the paper: constraints".
+    assert_eq!((pngs.len(), svgs.len()), (15, 15));
     for p in &pngs {
         assert_png(p);
     }
@@ -149,9 +150,33 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "figures/fig10-position-error.png",
         "18.2883",
         "30.05 %",
+        "Beyond the paper: constraints",
+        "E-SSPC, QP + anti-windup",
+        "the clamp with anti-windup",
+        "figures/saturation-position.png",
+        "figures/saturation-thrust.png",
+        "figures/saturation-tilt.png",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
     }
+    // The section's runs are written like the grid's; the QP runs with their statistics.
+    for name in [
+        "saturation-clamp",
+        "saturation-clamp-anti-windup",
+        "saturation-qp",
+        "saturation-qp-anti-windup",
+        "saturation-backstepping",
+    ] {
+        let m = json(&out.join("runs").join(name), "metrics.json");
+        assert_eq!(m["scenario"], "saturation", "{name}");
+        assert_eq!(m.get("qp").is_some(), name.contains("-qp"), "{name}");
+    }
+    // A verdict on each QP run against the clamp and the clamp with anti-windup.
+    let verdicts = md
+        .lines()
+        .filter(|l| l.starts_with("- E-SSPC, QP") && l.contains("the clamp with anti-windup"))
+        .count();
+    assert_eq!(verdicts, 2, "{md}");
     // Documentation is cited inside the repository: every Markdown page the report names is a
     // page of the project's `docs/`, cited with an S-number where it is an equation.
     assert!(md.contains("`docs/control.md` (S23)"));
@@ -166,7 +191,7 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 12, "every figure inlined");
+    assert_eq!(html.matches("<svg").count(), 15, "every figure inlined");
     assert!(
         !html.contains("<img") && !html.contains("src=\"http"),
         "self-contained"

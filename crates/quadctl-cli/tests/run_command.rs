@@ -211,9 +211,57 @@ fn run_plot_draws_the_six_figures_of_a_run() {
 fn scenarios_and_show_list_and_print_the_built_ins() {
     let o = quadctl(&["scenarios"]);
     let text = String::from_utf8_lossy(&o.stdout);
-    assert!(text.contains("circle") && text.contains("stretches"));
+    assert!(text.contains("circle") && text.contains("stretches") && text.contains("saturation"));
     let o = quadctl(&["show", "stretches"]);
     assert!(o.status.success());
     assert!(String::from_utf8_lossy(&o.stdout).contains("[[path.piece]]"));
     assert_eq!(quadctl(&["show", "nope"]).status.code(), Some(2));
+}
+
+#[test]
+fn a_qp_run_writes_its_statistics_and_reruns_to_identical_metrics() {
+    let (a, b, none) = (temp_dir("qp-a"), temp_dir("qp-b"), temp_dir("qp-none"));
+    for (dir, constraints) in [(&a, "qp"), (&b, "qp"), (&none, "none")] {
+        let o = quadctl(&[
+            "run",
+            "saturation",
+            "--out",
+            dir.to_str().unwrap(),
+            "--set",
+            "duration_s=6.0",
+            "--set",
+            &format!("controller.esspc.constraints={constraints}"),
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+    }
+    for f in ["trace.csv", "metrics.json", "scenario.toml"] {
+        let (x, y) = (
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+        );
+        assert!(!x.is_empty() && x == y, "{f} differs between two qp runs");
+    }
+    let m = json(&a, "metrics.json");
+    for l in ["height", "xy"] {
+        let q = &m["qp"][l];
+        // 6 s at Δt = 50 ms; the step at 2 s brings both loops to their limits.
+        assert_eq!(q["samples"], 120, "{q}");
+        assert!(q["active_fraction"].as_f64().unwrap() > 0.0, "{q}");
+        for k in ["median", "p99", "max", "median_active"] {
+            assert!(q["iterations"][k].is_u64(), "{l}.{k}: {q}");
+        }
+        assert_eq!(q["qp_infeasible_count"], 0);
+        assert_eq!(q["qp_iteration_limit_count"], 0);
+        let t = &json(&a, "timing.json")["qp_solve_time_us"][l];
+        assert!(t["median"].as_f64().unwrap() > 0.0, "{t}");
+        assert!(
+            t["p99"].as_f64().unwrap() >= t["median"].as_f64().unwrap(),
+            "{t}"
+        );
+    }
+    // The resolved scenario says what ran; without qp there are no QP statistics.
+    let toml = std::fs::read_to_string(a.join("scenario.toml")).unwrap();
+    assert!(toml.contains("constraints = \"qp\""), "{toml}");
+    assert!(json(&none, "metrics.json").get("qp").is_none());
+    assert!(json(&none, "timing.json").get("qp_solve_time_us").is_none());
 }

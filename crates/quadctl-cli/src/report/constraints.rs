@@ -16,6 +16,7 @@ use nalgebra::Vector3;
 use quadctl::analysis::{self, Signal, Window};
 use quadctl::control::esspc::{Constraints, QpLoopStats, QpStats};
 use quadctl::metrics::{self, ControlTime, Metrics};
+use quadctl::scenario::load::load;
 use quadctl::scenario::{ControlLaw, ControllerKind, Scenario};
 use quadctl::sim::{RunOutput, TraceRow};
 use rayon::prelude::*;
@@ -156,31 +157,44 @@ impl VariantRun {
     }
 }
 
-/// The section's runs.
+/// The section's runs and figures.
 pub struct Section {
     /// In [`VARIANTS`] order.
     pub runs: Vec<VariantRun>,
+    /// The figures written, as (stem, caption).
+    pub figures: Vec<(String, String)>,
 }
 
-/// Runs the five variants of `base` (the `saturation` built-in with the user's `--set`s) on
-/// the cores and writes each into `dir/runs/<name>/`; `tick` is called after each run.
+/// Progress steps of the section: its runs, its figures.
+pub const STEPS: usize = VARIANTS.len() + 3;
+
+/// The five scenarios: the `saturation` built-in with the user's `--set`s, edited by
+/// [`configure`] per variant and validated (before anything runs).
 ///
 /// # Errors
-/// A variant that does not build, or a file that cannot be written.
+/// A `--set` the built-in refuses, or a variant that does not build.
+pub fn scenarios(sets: &[String]) -> anyhow::Result<Vec<Scenario>> {
+    let base = load(SCENARIO, sets)?;
+    VARIANTS
+        .iter()
+        .map(|v| {
+            let s = configure(&base, v);
+            s.build().map_err(|e| anyhow::anyhow!("{}: {e}", v.name))?;
+            Ok(s)
+        })
+        .collect()
+}
+
+/// Runs the [`scenarios`] on the cores, writes each into `dir/runs/<name>/` and the section's
+/// figures into `dir/figures/`; `tick` is called after each run and figure.
+///
+/// # Errors
+/// A file that cannot be written (a scenario that no longer builds).
 pub fn run(
-    base: &Scenario,
+    scenarios: Vec<Scenario>,
     dir: &Path,
     tick: &(dyn Fn(String) + Sync),
 ) -> anyhow::Result<Section> {
-    let scenarios = VARIANTS
-        .iter()
-        .map(|v| {
-            let s = configure(base, v);
-            s.build()
-                .map_err(|e| anyhow::anyhow!("{}: {e}", v.name))?;
-            Ok(s)
-        })
-        .collect::<anyhow::Result<Vec<_>>>()?;
     let runs = VARIANTS
         .into_par_iter()
         .zip(scenarios)
@@ -208,7 +222,26 @@ pub fn run(
             })
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
-    Ok(Section { runs })
+    let mut section = Section {
+        runs,
+        figures: Vec::new(),
+    };
+    let figures_dir = dir.join("figures");
+    std::fs::create_dir_all(&figures_dir)?;
+    let plots = section.plots();
+    plots
+        .par_iter()
+        .map(|(p, _)| {
+            plot::render::write(p, &figures_dir)?;
+            tick(format!("figure {}", p.name()));
+            Ok(())
+        })
+        .collect::<anyhow::Result<Vec<()>>>()?;
+    section.figures = plots
+        .into_iter()
+        .map(|(p, caption)| (p.name().to_string(), caption))
+        .collect();
+    Ok(section)
 }
 
 /// Whether `a` has an overshoot no larger than `b` in both x and z.
@@ -226,7 +259,9 @@ fn xz(v: Vector3<f64>) -> [f64; 2] {
 
 /// The commanded tilt acos(cos φc cos θc) of a row [rad].
 fn commanded_tilt(r: &TraceRow) -> f64 {
-    (r.eta_cmd.x.cos() * r.eta_cmd.y.cos()).clamp(-1.0, 1.0).acos()
+    (r.eta_cmd.x.cos() * r.eta_cmd.y.cos())
+        .clamp(-1.0, 1.0)
+        .acos()
 }
 
 impl Section {
@@ -257,7 +292,13 @@ impl Section {
                 continue;
             };
             let o = xz(q.overshoot());
-            let says = |beats: bool| if beats { "**beats**" } else { "**does not beat**" };
+            let says = |beats: bool| {
+                if beats {
+                    "**beats**"
+                } else {
+                    "**does not beat**"
+                }
+            };
             out.push(format!(
                 "{} overshoots {}: it {} the clamp ({}) and {} the clamp with anti-windup ({}).",
                 q.variant.label,
@@ -266,6 +307,16 @@ impl Section {
                 pair(c),
                 says(no_worse(o, caw)),
                 pair(caw)
+            ));
+        }
+        let settle = |name: &str| self.by_name(name).and_then(VariantRun::settling_time);
+        if let (Some(q), Some(a)) = (settle(VARIANTS[3].name), settle(VARIANTS[1].name)) {
+            out.push(format!(
+                "Settling after the step (within {} m): {} s with the QP and anti-windup, {} s \
+                 with the clamp and anti-windup.",
+                num(SETTLE_TOLERANCE_M),
+                num(q),
+                num(a)
             ));
         }
         out
@@ -285,6 +336,7 @@ impl Section {
                 "settling [s]",
                 "at thrust limit",
                 "at tilt limit",
+                "position update median / p99 [µs]",
             ]
             .map(String::from)
             .to_vec(),
@@ -305,6 +357,11 @@ impl Section {
                         r.settling_time().map_or("not settled".into(), num),
                         pct(100.0 * m.thrust_limit_fraction),
                         pct(100.0 * m.tilt_limit_fraction),
+                        format!(
+                            "{} / {}",
+                            num(r.control_time.position.median),
+                            num(r.control_time.position.p99)
+                        ),
                     ]
                 })
                 .collect(),
@@ -341,7 +398,7 @@ impl Section {
 
     /// The three figures: position (x, z), thrust with its limits, commanded tilt with its
     /// limit, every run on each.
-    pub fn figures(&self) -> Vec<(Plot, String)> {
+    pub fn plots(&self) -> Vec<(Plot, String)> {
         let Some(first) = self.runs.first() else {
             return Vec::new();
         };
@@ -383,7 +440,12 @@ impl Section {
                     color: REFERENCE,
                     dashed: true,
                     points: plot::decimate(
-                        first.output.trace.rows.iter().map(|r| (r.t, r.position_ref[a])),
+                        first
+                            .output
+                            .trace
+                            .rows
+                            .iter()
+                            .map(|r| (r.t, r.position_ref[a])),
                     ),
                 }];
                 series.extend(curves(&|r| r.position[a]));
@@ -395,7 +457,10 @@ impl Section {
             .to_vec();
         let c = &s.controller;
         let mut thrust = curves(&|r| r.thrust_cmd);
-        thrust.push(level(format!("limit {} N", num(c.thrust_max_n)), c.thrust_max_n));
+        thrust.push(level(
+            format!("limit {} N", num(c.thrust_max_n)),
+            c.thrust_max_n,
+        ));
         let mut tilt = curves(&commanded_tilt);
         tilt.push(level(
             format!("limit {} rad", num(c.tilt_max_rad)),
@@ -431,8 +496,8 @@ impl Section {
         ]
     }
 
-    /// Appends the section to `d`; `figures` are the (stem, caption) of the figures written.
-    pub fn push(&self, d: &mut Doc, figures: &[(String, String)]) {
+    /// Appends the section to `d`.
+    pub fn push(&self, d: &mut Doc) {
         d.push(Block::Heading(1, "Beyond the paper: constraints".into()));
         let s = self.runs.first().map(|r| &r.scenario);
         d.push(Block::Paragraph(format!(
@@ -445,7 +510,8 @@ impl Section {
              largest error past the reference after the step, up to {} s; settling: time after \
              the step until every position error stays within {} m up to {} s; at a limit: \
              share of position updates with the thrust (tilt) clamped by (S19) or a thrust \
-             (polygon) row of the first move active in the QP.",
+             (polygon) row of the first move active in the QP. The section sets {} itself for \
+             its runs; every other `--set` of `quadctl paper` applies to them too.",
             s.map_or(0.0, |s| s.duration_s).to_string() + " s",
             s.map_or("?".into(), |s| num(s.controller.thrust_max_n)),
             s.and_then(|s| s.vehicle.params().ok().map(|v| (v, s.plant.mass_scale)))
@@ -455,6 +521,11 @@ impl Section {
             num(STEP_END_S),
             num(SETTLE_TOLERANCE_M),
             num(STEP_END_S),
+            SECTION_KEYS
+                .iter()
+                .map(|k| format!("`{k}`"))
+                .collect::<Vec<_>>()
+                .join(", "),
         )));
         d.push(self.table());
         d.push(Block::Heading(2, "Verdict".into()));
@@ -468,7 +539,7 @@ impl Section {
              wall times on this machine (also in each run's `timing.json`)."
                 .into(),
         ));
-        for (stem, caption) in figures {
+        for (stem, caption) in &self.figures {
             d.push(Block::Figure {
                 stem: stem.clone(),
                 caption: caption.clone(),

@@ -217,6 +217,10 @@ impl Results<'_> {
                 .into(),
         ));
 
+        if let Some(c) = self.constraints {
+            c.push(&mut d);
+        }
+
         d.push(Block::Heading(1, "Figures".into()));
         for (stem, caption) in self.figures {
             d.push(Block::Figure {

@@ -9,6 +9,7 @@
 //! [`crate::grid`] and imports nothing of `paper` or `run`.
 
 pub mod claims;
+pub mod constraints;
 pub mod doc;
 pub mod document;
 pub mod format;
@@ -27,6 +28,8 @@ pub struct Results<'a> {
     pub figures: &'a [(String, String)],
     /// The command line that produced them.
     pub command: String,
+    /// The section "Beyond the paper: constraints" ([`constraints`]), if it was run.
+    pub constraints: Option<&'a constraints::Section>,
 }
 
 impl Results<'_> {

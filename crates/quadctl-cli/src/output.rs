@@ -306,7 +306,7 @@ mod tests {
                 what: "beta^2 H0 + R",
             },
         };
-        let json = metrics_json(&scenario, &termination, &Metrics::default()).unwrap();
+        let json = metrics_json(&scenario, &termination, &Metrics::default(), None).unwrap();
         let v: serde_json::Value = serde_json::from_str(&json).unwrap();
         assert_eq!(v["termination"]["kind"], "controller_error");
         assert_eq!(v["termination"]["t_s"], 0.1);

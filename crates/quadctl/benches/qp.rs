@@ -1,8 +1,8 @@
 //! Benchmarks of the constrained E-SSPC's QPs (S30–S32). Run with
 //! `cargo bench -p quadctl --bench qp`.
 //!
-//! The QPs are the ones the controller built on a run where the limits bite (mass +30 %,
-//! thrust ≤ 13 N, tilt ≤ 0.35 rad, a 2 m / 1.5 m step; `tests/common::saturating`), recorded
+//! The QPs are the ones the controller built on the built-in `saturation` scenario (mass +30 %,
+//! thrust ≤ 13 N, tilt ≤ 0.35 rad, a 2 m / 1.5 m step and back, two smooth moves; 30 s), recorded
 //! with the warm start the controller prepared for each; only the samples with at least one
 //! active row are kept (the others cost one Cholesky and one check of the rows). Each
 //! benchmark iteration solves the next recorded QP, cycling:
@@ -10,7 +10,9 @@
 //! - `xy_active_set` (20 variables, 80 tilt-polygon rows), warm-started as in the controller;
 //! - `xy_active_set_cold`: the same, without warm start;
 //! - `xy_clarabel`: the same QPs through clarabel (interior point, builds its solver per solve);
-//! - `height_active_set`, `height_clarabel`: the height QP (3 variables, 6 thrust rows).
+//! - `height_active_set`, `height_clarabel`: the height QP (3 variables, 6 thrust rows);
+//! - `saturation_run`: the whole 30 s `saturation` run (plant, both loops, trace) with
+//!   `constraints = "none"` and `"qp"` (the bound: `qp` ≤ 3 × `none`).
 
 use divan::{black_box, Bencher};
 use quadctl::control::esspc::{ConstraintSettings, Constraints};
@@ -22,6 +24,7 @@ use quadctl::error::ControlError;
 use quadctl::model::Measurement;
 use quadctl::path::PathSample;
 use quadctl::qp::{ActiveSetSolver, ClarabelSolver, QpProblem, QpSolver};
+use quadctl::scenario::ControlLaw;
 use std::sync::{Arc, Mutex, OnceLock};
 
 #[path = "../tests/common/mod.rs"]
@@ -62,7 +65,7 @@ impl PositionController for Recorder {
 fn samples() -> &'static [Recorded; 2] {
     static SAMPLES: OnceLock<[Recorded; 2]> = OnceLock::new();
     SAMPLES.get_or_init(|| {
-        let s = common::saturating(30.0);
+        let s = common::builtin("saturation");
         let c = &s.controller;
         let vehicle = s.vehicle.params().unwrap();
         let settings = ConstraintSettings {
@@ -148,4 +151,15 @@ fn height_active_set(b: Bencher) {
 #[divan::bench(sample_count = 20)]
 fn height_clarabel(b: Bencher) {
     bench_solver(b, 0, &mut ClarabelSolver::new(3, 12, 50).unwrap(), false);
+}
+
+/// The 30 s `saturation` run with `controller.esspc.constraints` = `none` or `qp`.
+#[divan::bench(args = ["none", "qp"], sample_count = 10)]
+fn saturation_run(b: Bencher, constraints: &str) {
+    let mut s = common::builtin("saturation");
+    if let ControlLaw::MpcHinf { esspc, .. } = &mut s.controller.law {
+        esspc.constraints = Constraints::from_name(constraints).unwrap();
+    }
+    let mut sim = s.build().unwrap();
+    b.bench_local(|| black_box(sim.run().trace.rows.len()));
 }

@@ -169,7 +169,8 @@ fn qp_commands_equal_the_unconstrained_ones_where_no_limit_acts() {
 
 #[test]
 fn qp_commands_respect_the_limits_by_construction_and_match_clarabel() {
-    let s = common::saturating(14.0);
+    // Every QP of the `saturation` scenario (S32): active set against clarabel.
+    let s = common::builtin("saturation");
     let flown = esspc(&s, Some(&qp(QpSolverKind::ActiveSet)));
     let twin = esspc(&s, Some(&qp(QpSolverKind::Clarabel)));
     let log = run_pair(&s, flown, twin);
@@ -369,4 +370,42 @@ fn constraints_none_leaves_the_controller_unchanged() {
         esspc(&s, None).with_constraints(&bad).unwrap_err().key,
         "controller.esspc.tilt_faces"
     );
+}
+
+#[test]
+fn the_scenario_keys_build_the_qp_and_its_statistics_reach_the_run_output() {
+    let mut s = common::builtin("saturation");
+    s.duration_s = 4.0;
+    let out = s.build().unwrap().run();
+    assert!(out.qp_stats.is_none(), "constraints = none solves no QP");
+    let quadctl::scenario::ControlLaw::MpcHinf { esspc, .. } = &mut s.controller.law else {
+        panic!("saturation flies the E-SSPC");
+    };
+    esspc.constraints = Constraints::Qp;
+    esspc.tilt_faces = 12;
+    let out = s.build().unwrap().run();
+    assert_eq!(out.termination, Termination::Completed);
+    let stats = out
+        .qp_stats
+        .expect("the cascade passes the E-SSPC's statistics on");
+    // One QP per loop and outer sample: samples 0 … 79 of 4 s at 50 ms.
+    let samples = (s.duration_s / s.timing.position_step_s).round() as u64;
+    assert_eq!(stats.height.samples, samples);
+    assert_eq!(stats.xy.samples, samples);
+    // The step at 2 s reaches the limits.
+    assert!(stats.height.active_fraction > 0.0 && stats.xy.active_fraction > 0.0);
+    assert!(stats.xy.solve_time_us.median > 0.0);
+    // The polygon in force is the scenario's: 12 faces × 10 moves.
+    let settings = s.controller.esspc().unwrap().constraint_settings();
+    assert_eq!(settings.tilt_faces, 12);
+    let e = Esspc::new(
+        &s.vehicle.params().unwrap(),
+        s.controller.esspc().unwrap(),
+        &s.controller.limits().unwrap(),
+        s.timing.position_step_s,
+        s.controller.integral(),
+    )
+    .unwrap();
+    let [_, xy] = e.qp_snapshots().unwrap();
+    assert_eq!(xy.problem.m_max(), 10 * (12 + 4));
 }

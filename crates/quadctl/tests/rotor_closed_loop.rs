@@ -5,7 +5,7 @@
 //! torque 0.05 N·m), for δm = δJ ∈ {−0.3, 0, +0.3}.
 //!
 //! The simulator does not hold a [`PlantModel`] yet, so this test drives the cascade with the
-//! same multi-rate schedule as the simulation loop (simulation.md steps 1–6). When the loop and
+//! same multi-rate schedule as the simulation loop (`docs/simulation.md` steps 1–6). When the loop and
 //! the `circle-rotors` scenario hold the rotor plant, this test is replaced by theirs.
 //! Release mode only (`cargo test --release --test rotor_closed_loop -- --nocapture`); a debug
 //! build ignores it.

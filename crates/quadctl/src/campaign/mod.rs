@@ -5,18 +5,18 @@
 //! - [`draws`]: the distributions, their supports and the counter-based per-draw streams;
 //! - [`statistics`]: Wilson interval, summaries, bootstrap of the median paired difference, win
 //!   share; [`wilcoxon`]: the signed-rank test as `scipy.stats.wilcoxon` computes it;
-//! - [`spec`] (feature `serde`): the campaign file's tables and their validation.
+//! - [`spec`] (feature `toml`): the campaign file's tables and their validation.
 
 #![deny(missing_docs)]
 
 pub mod draws;
-#[cfg(feature = "serde")]
+#[cfg(feature = "toml")]
 pub mod spec;
 pub mod statistics;
 pub mod value;
 pub mod wilcoxon;
 
 pub use draws::{Distribution, Draw, DrawPlan, Source, Support, Varied, VaryError};
-#[cfg(feature = "serde")]
+#[cfg(feature = "toml")]
 pub use spec::{CampaignFile, CampaignSpec, SpecError};
 pub use value::Value;

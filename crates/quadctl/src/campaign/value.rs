@@ -68,7 +68,7 @@ impl fmt::Display for Value {
     }
 }
 
-#[cfg(feature = "serde")]
+#[cfg(feature = "toml")]
 impl From<Value> for toml::Value {
     fn from(v: Value) -> Self {
         match v {

@@ -153,7 +153,7 @@ struct MetricsFile<'a> {
     termination: TerminationJson,
     #[serde(flatten)]
     metrics: &'a Metrics,
-    /// The QP statistics (docs/constrained.md §3), with `constraints = "qp"` only.
+    /// The QP statistics (`docs/constrained.md` §3), with `constraints = "qp"` only.
     #[serde(skip_serializing_if = "Option::is_none")]
     qp: Option<QpMetrics>,
 }
@@ -202,7 +202,7 @@ struct TimingFile<'a> {
     controller: &'a str,
     control_time_us: &'a ControlTime,
     timed_updates: TimedUpdates,
-    /// Wall-clock QP solve times per loop [µs] (docs/constrained.md §3), with `qp` only.
+    /// Wall-clock QP solve times per loop [µs] (`docs/constrained.md` §3), with `qp` only.
     #[serde(skip_serializing_if = "Option::is_none")]
     qp_solve_time_us: Option<QpSolveTimes>,
 }

@@ -118,7 +118,7 @@ fn bad_inputs() -> Vec<(Option<String>, Vec<&'static str>, &'static str)> {
         (None, vec!["controller.esspc.xy.r=[75.0]"], "controller.esspc.xy.r: invalid length 1"),
         (None, vec!["controller.esspc.terminal=lqr"], "controller.esspc.terminal: unknown variant `lqr`"),
         (None, vec!["controller.esspc.reference_thrust=approx"], "controller.esspc.reference_thrust: unknown variant"),
-        // The constrained E-SSPC's keys (docs/constrained.md §3).
+        // The constrained E-SSPC's keys (`docs/constrained.md` §3).
         (None, vec!["controller.esspc.tilt_faces=3"], "controller.esspc.tilt_faces: must be >= 4, got 3"),
         (None, vec!["controller.esspc.tilt_faces=65"], "controller.esspc.tilt_faces: must be <= the most faces supported = 64"),
         (None, vec!["controller.esspc.thrust_rate_max_n_s=-1.0"], "controller.esspc.thrust_rate_max_n_s: must be >= 0"),

@@ -1,4 +1,4 @@
-//! The section "Beyond the paper: constraints" of `quadctl paper` (docs/constrained.md §4): the
+//! The section "Beyond the paper: constraints" of `quadctl paper` (`docs/constrained.md` §4): the
 //! built-in `saturation` scenario flown five ways — the E-SSPC with the clamp of (S19), with the
 //! clamp and anti-windup, with the limits in its QP (S30–S32) without and with anti-windup, and
 //! integral backstepping — compared on ISE, IADU, overshoot and settling after the step, time at
@@ -33,7 +33,7 @@ pub const STEP_END_S: f64 = 12.0;
 pub const SETTLE_TOLERANCE_M: f64 = 0.1;
 
 /// Overshoot in x and z after the step [m] of the clamped E-SSPC as measured by the authors of
-/// the specification (docs/constrained.md §4), quoted beside ours.
+/// the specification (`docs/constrained.md` §4), quoted beside ours.
 pub const PUBLISHED_CLAMP: [f64; 2] = [0.86, 0.79];
 /// The same with anti-windup [m].
 pub const PUBLISHED_CLAMP_AW: [f64; 2] = [0.15, 0.24];
@@ -504,7 +504,7 @@ impl Section {
             "The paper chooses predictive control for its constraints, then clamps the \
              unconstrained minimiser (S19). With `controller.esspc.constraints = \"qp\"` the \
              E-SSPC solves the condensed QP (S30) under the thrust bounds and the tilt polygon \
-             (S31) with the dual active-set solver (S32) instead (docs/constrained.md). The \
+             (S31) with the dual active-set solver (S32) instead (`docs/constrained.md`). The \
              built-in `{SCENARIO}` scenario ({}) makes the limits bite: +30 % mass, thrust limit \
              {} N (hover {} N), tilt limit {} rad, a step of (2, 0, 1.5) m at {} s. Overshoot: \
              largest error past the reference after the step, up to {} s; settling: time after \

@@ -188,7 +188,7 @@ pub struct QpStats {
     pub xy: QpLoopStats,
 }
 
-/// The iteration counts of one loop in `metrics.json` (docs/constrained.md §3).
+/// The iteration counts of one loop in `metrics.json` (`docs/constrained.md` §3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct QpIterations {
@@ -204,7 +204,7 @@ pub struct QpIterations {
     pub mean: f64,
 }
 
-/// One loop's entry of `qp` in `metrics.json` (docs/constrained.md §3): reproducible, no times.
+/// One loop's entry of `qp` in `metrics.json` (`docs/constrained.md` §3): reproducible, no times.
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct QpLoopMetrics {

@@ -244,11 +244,6 @@ pub fn run(
     Ok(section)
 }
 
-/// Whether `a` has an overshoot no larger than `b` in both x and z.
-fn no_worse(a: [f64; 2], b: [f64; 2]) -> bool {
-    a[0] <= b[0] && a[1] <= b[1]
-}
-
 fn pair(o: [f64; 2]) -> String {
     format!("{} m in x, {} m in z", num(o[0]), num(o[1]))
 }
@@ -270,7 +265,7 @@ impl Section {
     }
 
     /// The verdicts, one sentence each: does each QP run beat the clamp, and the clamp with
-    /// anti-windup, on the overshoot after the step?
+    /// anti-windup, on the overshoot after the step (beat: no larger in x and in z)?
     pub fn verdicts(&self) -> Vec<String> {
         let (Some(clamp), Some(clamp_aw)) = (
             self.by_name(VARIANTS[0].name),
@@ -292,21 +287,22 @@ impl Section {
                 continue;
             };
             let o = xz(q.overshoot());
-            let says = |beats: bool| {
-                if beats {
-                    "**beats**"
-                } else {
-                    "**does not beat**"
-                }
+            // "beats" when no larger on both axes; otherwise which axis is lower, if one is.
+            let says = |what: &str, than: [f64; 2]| {
+                let (verdict, detail) = match [o[0] <= than[0], o[1] <= than[1]] {
+                    [true, true] => ("**beats**", ""),
+                    [true, false] => ("**does not beat**", ": lower in x, higher in z"),
+                    [false, true] => ("**does not beat**", ": higher in x, lower in z"),
+                    [false, false] => ("**does not beat**", ""),
+                };
+                format!("{verdict} {what} ({}{detail})", pair(than))
             };
             out.push(format!(
-                "{} overshoots {}: it {} the clamp ({}) and {} the clamp with anti-windup ({}).",
+                "{} overshoots {}: it {} and {}.",
                 q.variant.label,
                 pair(o),
-                says(no_worse(o, c)),
-                pair(c),
-                says(no_worse(o, caw)),
-                pair(caw)
+                says("the clamp", c),
+                says("the clamp with anti-windup", caw),
             ));
         }
         let settle = |name: &str| self.by_name(name).and_then(VariantRun::settling_time);

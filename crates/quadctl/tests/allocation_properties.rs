@@ -42,6 +42,28 @@ fn thrusts_in_range(a: &Allocator, fr: &[f64; 4]) -> Vector4<f64> {
     Vector4::from_fn(|i, _| lo + fr[i] * (hi - lo))
 }
 
+/// Whether some collective c makes (c, τx, τy, 0) feasible: f = A⁻¹ [c, τx, τy, 0] is affine in c,
+/// so each rotor's range gives an interval of c; feasible iff the intervals meet.
+fn feasible_without_yaw(a: &Allocator, tx: f64, ty: f64) -> bool {
+    let inverse = a.matrix().try_inverse().expect("an invertible allocation matrix");
+    let f0 = inverse * Vector4::new(0.0, tx, ty, 0.0);
+    let g = inverse * Vector4::new(1.0, 0.0, 0.0, 0.0);
+    let (lo, hi) = a.thrust_range();
+    let (mut c_min, mut c_max) = (f64::NEG_INFINITY, f64::INFINITY);
+    for i in 0..4 {
+        if g[i].abs() < 1e-15 {
+            if f0[i] < lo || f0[i] > hi {
+                return false;
+            }
+            continue;
+        }
+        let (c1, c2) = ((lo - f0[i]) / g[i], (hi - f0[i]) / g[i]);
+        c_min = c_min.max(c1.min(c2));
+        c_max = c_max.min(c1.max(c2));
+    }
+    c_min <= c_max
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(400))]
 
@@ -84,10 +106,16 @@ proptest! {
         fr in fractions(), u1 in -10.0..40.0f64, tz in -2.0..2.0f64,
     ) {
         for a in allocators(AllocationMode::Prioritized) {
-            // Roll and pitch of an in-range f are feasible on their own (with that f's
-            // collective); ask for them with any thrust and any yaw.
+            // Roll and pitch of an in-range f; ask for them with any thrust and any yaw.
             let f = thrusts_in_range(&a, &fr);
             let u = a.matrix() * f;
+            // "Feasible on their own" means with the yaw given up (τz = 0) and some collective.
+            // On the plus and x layouts that always holds for the roll and pitch of an in-range
+            // f; on the asymmetric one roll/pitch and yaw are coupled, and f's roll and pitch
+            // may need f's own yaw: skip those requests.
+            if !feasible_without_yaw(&a, u[1], u[2]) {
+                continue;
+            }
             let out = a.allocate(u1, &Vector3::new(u[1], u[2], tz));
             prop_assert!((out.torque_body.x - u[1]).abs() < ROUND_TRIP, "{} vs {}", out.torque_body.x, u[1]);
             prop_assert!((out.torque_body.y - u[2]).abs() < ROUND_TRIP);

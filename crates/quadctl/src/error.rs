@@ -47,39 +47,68 @@ impl ConfigError {
 pub enum Rule {
     /// NaN or ±∞ where a finite number is needed.
     #[error("must be a finite number, got {}", show(.value))]
-    NotFinite { value: f64 },
+    NotFinite {
+        /// The offending value.
+        value: f64,
+    },
     /// Must be > 0.
     #[error("must be > 0, got {}", show(.value))]
-    NotPositive { value: f64 },
+    NotPositive {
+        /// The offending value.
+        value: f64,
+    },
     /// Must be ≥ 0.
     #[error("must be >= 0, got {}", show(.value))]
-    Negative { value: f64 },
+    Negative {
+        /// The offending value.
+        value: f64,
+    },
     /// Outside an interval; `range` says which, e.g. `(0, pi/2)`.
     #[error("must be in {range}, got {}", show(.value))]
-    OutOfRange { value: f64, range: String },
+    OutOfRange {
+        /// The offending value.
+        value: f64,
+        /// The interval it must lie in, as the message writes it, e.g. `(0, pi/2)`.
+        range: String,
+    },
     /// A time or step that is not an integer multiple of the grid it must sit on.
     #[error("{} s is not an integer multiple of {step_name} = {} s", show(.value), show(.step))]
     NotOnGrid {
+        /// The offending time \[s\].
         value: f64,
+        /// The grid step it must be a multiple of \[s\].
         step: f64,
+        /// The name of that step, e.g. `timing.plant_step_s`.
         step_name: String,
     },
     /// A time so long that its count of steps leaves the integer range of the simulator.
     #[error("{} s is too long: more than {} steps of {step_name} = {} s", show(.value), show(.max_steps), show(.step))]
     TooManySteps {
+        /// The offending time \[s\].
         value: f64,
+        /// The step it is counted in \[s\].
         step: f64,
+        /// The name of that step, e.g. `timing.plant_step_s`.
         step_name: String,
+        /// The largest count of steps allowed.
         max_steps: f64,
     },
     /// An integer that must be ≥ `min`.
     #[error("must be >= {min}, got {value}")]
-    TooSmall { value: i64, min: i64 },
+    TooSmall {
+        /// The offending value.
+        value: i64,
+        /// The smallest value allowed.
+        min: i64,
+    },
     /// An integer that must be ≤ `max` (named).
     #[error("must be <= {max_name} = {max}, got {value}")]
     TooLarge {
+        /// The offending value.
         value: i64,
+        /// The largest value allowed.
         max: i64,
+        /// What the bound is, e.g. the parameter it comes from (`horizon`).
         max_name: String,
     },
     /// Any other rule, stated in words.
@@ -95,19 +124,25 @@ pub enum ControlError {
     /// A measurement or reference handed to the controller is NaN or infinite.
     #[error("{controller}: non-finite input `{what}`")]
     NonFiniteInput {
+        /// The controller that met it, e.g. `nonlinear H-infinity attitude`.
         controller: &'static str,
+        /// The input found non-finite, e.g. `measurement`.
         what: &'static str,
     },
     /// A value computed inside the controller is NaN or infinite.
     #[error("{controller}: non-finite value in `{what}`")]
     NonFiniteOutput {
+        /// The controller that met it, e.g. `nonlinear H-infinity attitude`.
         controller: &'static str,
+        /// The computed quantity found non-finite, e.g. `tau_eta`.
         what: &'static str,
     },
     /// A matrix that must be positive definite could not be factorised.
     #[error("{controller}: `{what}` is not positive definite")]
     NotPositiveDefinite {
+        /// The controller that met it, e.g. `nonlinear H-infinity attitude`.
         controller: &'static str,
+        /// The matrix that could not be factorised, e.g. `QP Hessian`.
         what: &'static str,
     },
 }
@@ -118,6 +153,9 @@ pub mod check {
     use super::{ConfigError, Rule};
 
     /// `value` must be finite.
+    ///
+    /// # Errors
+    /// [`Rule::NotFinite`] at `key` for NaN or ±∞.
     pub fn finite(key: &str, value: f64) -> Result<f64, ConfigError> {
         if value.is_finite() {
             Ok(value)
@@ -127,6 +165,9 @@ pub mod check {
     }
 
     /// `value` must be finite and > 0.
+    ///
+    /// # Errors
+    /// [`Rule::NotFinite`] or [`Rule::NotPositive`] at `key`.
     pub fn positive(key: &str, value: f64) -> Result<f64, ConfigError> {
         finite(key, value)?;
         if value > 0.0 {
@@ -137,6 +178,9 @@ pub mod check {
     }
 
     /// `value` must be finite and ≥ 0.
+    ///
+    /// # Errors
+    /// [`Rule::NotFinite`] or [`Rule::Negative`] at `key`.
     pub fn non_negative(key: &str, value: f64) -> Result<f64, ConfigError> {
         finite(key, value)?;
         if value >= 0.0 {
@@ -147,6 +191,10 @@ pub mod check {
     }
 
     /// `value` must be finite and in the open interval (lo, hi); `range` names it in the message.
+    ///
+    /// # Errors
+    /// [`Rule::NotFinite`], or [`Rule::OutOfRange`] (with `range`) at `key` when `value` ≤ lo or
+    /// ≥ hi.
     pub fn open_interval(
         key: &str,
         value: f64,
@@ -169,6 +217,9 @@ pub mod check {
     }
 
     /// Every element finite; the key of element i is `key[i]`.
+    ///
+    /// # Errors
+    /// [`Rule::NotFinite`] at `key[i]` for the first non-finite element.
     pub fn finite_all(key: &str, values: &[f64]) -> Result<(), ConfigError> {
         for (i, v) in values.iter().enumerate() {
             finite(&format!("{key}[{i}]"), *v)?;
@@ -177,6 +228,10 @@ pub mod check {
     }
 
     /// Every element > 0.
+    ///
+    /// # Errors
+    /// [`Rule::NotFinite`] or [`Rule::NotPositive`] at `key[i]` for the first element that is
+    /// not finite and > 0.
     pub fn positive_all(key: &str, values: &[f64]) -> Result<(), ConfigError> {
         for (i, v) in values.iter().enumerate() {
             positive(&format!("{key}[{i}]"), *v)?;
@@ -184,7 +239,11 @@ pub mod check {
         Ok(())
     }
 
-    /// A count in [min, max]; `max_name` says what the maximum is in the message.
+    /// A count in \[min, max\]; `max_name` says what the maximum is in the message.
+    ///
+    /// # Errors
+    /// [`Rule::TooSmall`] below `min`, [`Rule::TooLarge`] (with `max_name`) above `max`, at
+    /// `key`.
     pub fn count_in(
         key: &str,
         value: usize,
@@ -215,6 +274,10 @@ pub mod check {
     }
 
     /// Every element ≥ 0.
+    ///
+    /// # Errors
+    /// [`Rule::NotFinite`] or [`Rule::Negative`] at `key[i]` for the first element that is not
+    /// finite and ≥ 0.
     pub fn non_negative_all(key: &str, values: &[f64]) -> Result<(), ConfigError> {
         for (i, v) in values.iter().enumerate() {
             non_negative(&format!("{key}[{i}]"), *v)?;

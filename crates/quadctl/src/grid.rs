@@ -18,6 +18,11 @@ pub const MAX_GRID_STEPS: f64 = 1e15;
 
 /// The number of steps of length `step` [s] in `t` [s], or an error naming `key` if `t` is not
 /// finite, negative, or not an integer multiple of `step` (called `step_name` in the message).
+///
+/// # Errors
+/// At `key`: [`Rule::NotFinite`] or [`Rule::Negative`] for a bad `t`, [`Rule::TooManySteps`]
+/// when t / step ≥ [`MAX_GRID_STEPS`], [`Rule::NotOnGrid`] when t / step is not an integer
+/// (to a relative [`GRID_TOLERANCE`]).
 pub fn steps(key: &str, t: f64, step: f64, step_name: &str) -> Result<u64, ConfigError> {
     check::non_negative(key, t)?;
     let ratio = t / step;

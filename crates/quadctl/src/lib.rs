@@ -27,19 +27,16 @@
 //! failures are [`error::ControlError`]; the library does not panic on bad input.
 
 #![deny(missing_docs)]
+#![warn(clippy::missing_errors_doc)]
 
 pub mod analysis;
 pub mod campaign;
 pub mod control;
 pub mod docs;
-// Not yet `missing_docs`-clean: the fields of the `Rule` and `ControlError` variants (being
-// reworked into typed parameter errors) and of `model::Profile`'s variants.
-#[allow(missing_docs)]
 pub mod error;
 pub mod grid;
 pub mod integrate;
 pub mod metrics;
-#[allow(missing_docs)]
 pub mod model;
 pub mod path;
 pub mod qp;

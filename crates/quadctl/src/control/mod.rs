@@ -62,6 +62,11 @@ impl Default for CommandLimits {
 
 impl CommandLimits {
     /// Checks the limits.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `controller.thrust_min_n` / `controller.thrust_max_n` for a
+    /// non-finite bound or thrust_min ≥ thrust_max, at `controller.tilt_max_rad` for a tilt
+    /// outside (0, π/2).
     pub fn validate(&self) -> Result<(), ConfigError> {
         check::finite("controller.thrust_min_n", self.thrust_min)?;
         check::finite("controller.thrust_max_n", self.thrust_max)?;
@@ -149,6 +154,11 @@ pub trait PositionController: Send {
     /// Zeroes the integrators.
     fn reset(&mut self);
     /// One update: the command for this instant, then the integrators advanced by Δt.
+    ///
+    /// # Errors
+    /// A [`ControlError`] when the measurement or the path sample is not finite
+    /// ([`ControlError::NonFiniteInput`]), or a computed value is not finite or a matrix cannot
+    /// be factorised; the simulator then ends the run `controller_error`.
     fn update(
         &mut self,
         measurement: &Measurement,
@@ -172,6 +182,10 @@ pub struct AttitudeInput {
 impl AttitudeInput {
     /// A NaN or ∞ in the measurement or the reference is refused: a controller never computes on
     /// it (the simulator ends the run `controller_error`).
+    ///
+    /// # Errors
+    /// [`ControlError::NonFiniteInput`] naming `controller` and the first non-finite input:
+    /// `eta`, `eta_dot`, `eta_r`, `eta_r_dot` or `eta_r_ddot`.
     pub fn check_finite(&self, controller: &'static str) -> Result<(), ControlError> {
         let bad = |v: &Vector3<f64>| !v.iter().all(|x| x.is_finite());
         let what = if bad(&self.eta) {
@@ -196,6 +210,10 @@ pub trait AttitudeController: Send {
     /// Zeroes the integrators.
     fn reset(&mut self);
     /// One update: the torque for this instant, then the integrators advanced by h_att.
+    ///
+    /// # Errors
+    /// A [`ControlError`] when an input is not finite (see [`AttitudeInput::check_finite`]) or
+    /// the computed torque is not; the simulator then ends the run `controller_error`.
     fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError>;
 }
 

@@ -74,6 +74,10 @@ impl AppliedInput {
 
 impl ActuatorLimits {
     /// Checks the limits (keys of the `[plant]` table).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `plant.thrust_min_n` / `plant.thrust_max_n` for a non-finite bound
+    /// or U1,min ≥ U1,max, at `plant.torque_max_n_m[i]` for a bound that is not finite and > 0.
     pub fn validate(&self) -> Result<(), ConfigError> {
         check::finite("plant.thrust_min_n", self.thrust_min)?;
         check::finite("plant.thrust_max_n", self.thrust_max)?;

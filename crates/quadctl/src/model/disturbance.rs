@@ -35,15 +35,32 @@ crate::error::word_enum!(Channel {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Profile {
     /// `value` from step `start` on, for ever (the paper's persistent gusts).
-    Step { value: f64, start: u64 },
+    Step {
+        /// The level, in the unit of the channel (N, N·m; m/s for a wind gust).
+        value: f64,
+        /// First plant step it acts on.
+        start: u64,
+    },
     /// `value` on steps [start, end).
-    Pulse { value: f64, start: u64, end: u64 },
+    Pulse {
+        /// The level, in the unit of the channel (N, N·m; m/s for a wind gust).
+        value: f64,
+        /// First plant step it acts on.
+        start: u64,
+        /// First plant step it no longer acts on (exclusive).
+        end: u64,
+    },
     /// amplitude · sin(2π f t + phase) with absolute t, on steps k ≥ start and k < end if given.
     Sine {
+        /// Peak value, in the unit of the channel (N, N·m; m/s for a wind gust).
         amplitude: f64,
+        /// Frequency f \[Hz\].
         frequency_hz: f64,
+        /// Phase at t = 0 \[rad\].
         phase_rad: f64,
+        /// First plant step it acts on.
         start: u64,
+        /// First plant step it no longer acts on (exclusive); `None`: for ever.
         end: Option<u64>,
     },
 }

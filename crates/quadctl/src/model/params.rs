@@ -31,6 +31,10 @@ impl VehicleParams {
     }
 
     /// Checks every field (keys of the `[vehicle]` table).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `vehicle.mass_kg`, `vehicle.arm_length_m`, `vehicle.gravity_m_s2` or
+    /// `vehicle.inertia_kg_m2[i]` for the first value that is not finite and > 0.
     pub fn validate(&self) -> Result<(), ConfigError> {
         check::positive("vehicle.mass_kg", self.mass)?;
         check::positive("vehicle.arm_length_m", self.arm_length)?;
@@ -72,6 +76,12 @@ impl PlantParams {
     /// The plant of `vehicle` with `mass_scale` = 1 + δm, `inertia_scale` = 1 + δJ and the
     /// cross inertia `cross` = [Ixy, Ixz, Iyz] [kg·m²] of (S8). Rejects a J_p that is not positive
     /// definite (key `plant.cross_inertia_kg_m2`).
+    ///
+    /// # Errors
+    /// A [`ConfigError`]: an invalid `vehicle` (see [`VehicleParams::validate`]), a scale at
+    /// `plant.mass_scale` / `plant.inertia_scale` that is not finite and > 0, a non-finite
+    /// `plant.cross_inertia_kg_m2[i]`, or J_p not symmetric positive definite (see
+    /// [`PlantParams::from_inertia`]).
     pub fn new(
         vehicle: &VehicleParams,
         mass_scale: f64,
@@ -93,6 +103,11 @@ impl PlantParams {
 
     /// A plant with an explicit mass [kg] and inertia tensor [kg·m²] (symmetric positive
     /// definite, checked).
+    ///
+    /// # Errors
+    /// A [`ConfigError`]: a mass that is not finite and > 0 (reported at `plant.mass_scale`), a
+    /// gravity that is not (at `vehicle.gravity_m_s2`), or an inertia that is not symmetric
+    /// positive definite ([`Rule::Other`] at `plant.cross_inertia_kg_m2`).
     pub fn from_inertia(
         mass: f64,
         gravity: f64,
@@ -124,6 +139,9 @@ impl PlantParams {
     }
 
     /// The nominal plant: the design vehicle itself, no cross inertia.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] when `vehicle` is invalid (see [`VehicleParams::validate`]).
     pub fn nominal(vehicle: &VehicleParams) -> Result<Self, ConfigError> {
         Self::new(vehicle, 1.0, 1.0, [0.0; 3])
     }

@@ -52,6 +52,10 @@ pub struct Source {
 }
 
 /// Finds `spec`: a built-in scenario name, or a path to a TOML file.
+///
+/// # Errors
+/// A [`LoadError`] naming `spec` when it is neither a built-in name nor a readable regular file
+/// of at most 16 MiB, or the file is not valid UTF-8.
 pub fn read_source(spec: &str) -> Result<Source, LoadError> {
     let looks_like_path = spec.contains('/') || spec.contains('\\') || spec.ends_with(".toml");
     if !looks_like_path {

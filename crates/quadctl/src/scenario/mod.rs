@@ -85,6 +85,9 @@ impl Scenario {
     }
 
     /// The validated rates.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at a `timing.*` key or `duration_s` (see [`Timing::new`]).
     pub fn timing(&self) -> Result<Timing, ConfigError> {
         Timing::new(
             self.timing.plant_step_s,

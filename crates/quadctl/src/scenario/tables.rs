@@ -61,6 +61,10 @@ impl Default for VehicleConfig {
 
 impl VehicleConfig {
     /// The validated design vehicle.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at the `vehicle.*` key of a value that is not finite and > 0 (see
+    /// [`VehicleParams::validate`]).
     pub fn params(&self) -> Result<VehicleParams, ConfigError> {
         let v = VehicleParams {
             mass: self.mass_kg,
@@ -134,6 +138,10 @@ impl Default for PlantConfig {
 
 impl PlantConfig {
     /// The validated plant parameters for the nominal `vehicle`.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at a `plant.*` (or `vehicle.*`) key, including a J_p that is not
+    /// positive definite (see [`PlantParams::new`]).
     pub fn params(&self, vehicle: &VehicleParams) -> Result<PlantParams, ConfigError> {
         PlantParams::new(
             vehicle,
@@ -144,6 +152,10 @@ impl PlantConfig {
     }
 
     /// The validated actuator limits.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `plant.thrust_min_n`, `plant.thrust_max_n` or
+    /// `plant.torque_max_n_m[i]` (see [`ActuatorLimits::validate`]).
     pub fn actuator(&self) -> Result<ActuatorLimits, ConfigError> {
         let a = ActuatorLimits {
             thrust_min: self.thrust_min_n,
@@ -172,6 +184,10 @@ pub struct InitialConfig {
 
 impl InitialConfig {
     /// The validated initial plant state (|φ|, |θ| < π/2).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at the `initial.*` key of a non-finite value, or at
+    /// `initial.euler_rad[0]` / `[1]` for a roll or pitch outside (−π/2, π/2).
     pub fn state(&self) -> Result<PlantState, ConfigError> {
         check::finite_all("initial.position_m", &self.position_m)?;
         check::finite_all("initial.velocity_m_s", &self.velocity_m_s)?;
@@ -213,6 +229,9 @@ impl Default for SimulationConfig {
 
 impl SimulationConfig {
     /// Checks `log_every` ≥ 1.
+    ///
+    /// # Errors
+    /// [`Rule::TooSmall`] at `simulation.log_every` when it is 0.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.log_every == 0 {
             return Err(ConfigError::new(
@@ -243,6 +262,9 @@ impl Default for TerminationConfig {
 
 impl TerminationConfig {
     /// The validated limits of (S11).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `termination.max_position_error_m` when it is not finite and > 0.
     pub fn limits(&self) -> Result<ValidityLimits, ConfigError> {
         Ok(ValidityLimits {
             max_position_error: check::positive(

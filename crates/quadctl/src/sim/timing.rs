@@ -22,6 +22,11 @@ pub struct Timing {
 impl Timing {
     /// Validates the `[timing]` table and `duration_s`: h > 0, h_att a multiple of h, Δt a
     /// multiple of h_att, T > 0 a multiple of h.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at the `timing.*` key or `duration_s` of the first value that is not
+    /// finite and > 0, not on its grid ([`Rule::NotOnGrid`]), shorter than one plant step, or
+    /// too long for the step counter ([`Rule::TooManySteps`]).
     pub fn new(
         plant_step_s: f64,
         attitude_step_s: f64,

@@ -271,6 +271,11 @@ impl AxisMpc {
 
     /// The first optimal move ũ*(0) for each state in `states` (1 or 2 axes sharing this model
     /// and β), by one factorisation of β² H₀ + r I in the workspace. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`ControlError::NotPositiveDefinite`] when β² H₀ + r I cannot be factorised,
+    /// [`ControlError::NonFiniteOutput`] when a move is not finite (e.g. a huge state); both
+    /// name `controller`.
     pub fn first_moves<const AXES: usize>(
         &mut self,
         beta: f64,

@@ -37,6 +37,12 @@ const MAX_ITERATIONS: usize = 200;
 const CONVERGENCE: f64 = 1e-14;
 
 /// The stabilising solution P of the DARE for (A, B, Q, R); R must be positive definite.
+///
+/// # Errors
+/// [`DareError::Singular`] when R is not positive definite or a matrix of the iteration cannot
+/// be inverted; [`DareError::NoConvergence`] when the doubling does not converge in its
+/// iteration cap or leaves the finite range; [`DareError::NotStabilising`] when the limit leaves
+/// A − B K not Schur stable or its residual is not small.
 pub fn solve_dare(
     a: &DMatrix<f64>,
     b: &DMatrix<f64>,

@@ -25,6 +25,39 @@
 //!
 //! Errors: configuration problems are [`error::ConfigError`] (with the scenario key), controller
 //! failures are [`error::ControlError`]; the library does not panic on bad input.
+//!
+//! ## Example: build a scenario and fly it
+//!
+//! A scenario is a typed value, [`scenario::Scenario`]. Here it is read from a few lines of TOML
+//! (feature `toml`; every key not written takes its default, the paper's values), edited in
+//! code, validated by [`scenario::Scenario::build`] and flown by
+//! [`sim::Simulation::run`]:
+//!
+//! ```
+//! # #[cfg(feature = "toml")] {
+//! use quadctl::path::{CircleConfig, PathConfig};
+//! use quadctl::scenario::load::{parse, Source};
+//! use quadctl::sim::Termination;
+//!
+//! let text = r#"
+//!     name = "short-circle"
+//!     duration_s = 2.0
+//!     [path]
+//!     kind = "circle"
+//! "#;
+//! let source = Source { name: "example".into(), text: text.into() };
+//! let mut scenario = parse(&source, &[]).unwrap();
+//! // A circle of radius 1 m, the other keys of paper §6; start on it, at (r, 0, z_mean − z_amplitude).
+//! scenario.path = PathConfig::Circle(CircleConfig { radius_m: 1.0, ..CircleConfig::default() });
+//! scenario.initial.position_m = [1.0, 0.0, 1.0];
+//!
+//! let out = scenario.build().unwrap().run();
+//! assert_eq!(out.termination, Termination::Completed);
+//! let m = quadctl::metrics::compute(&out.trace);
+//! // Position ISE [m²·s] over the 2 s.
+//! assert!(m.ise.x + m.ise.y + m.ise.z < 1e-3, "{:?}", m.ise);
+//! # }
+//! ```
 
 #![deny(missing_docs)]
 #![warn(clippy::missing_errors_doc)]

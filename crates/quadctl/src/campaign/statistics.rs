@@ -9,6 +9,26 @@
 //! default of numpy, R and pandas), so the median of an even count is the mean of the two middle
 //! values. `metrics::percentiles` (nearest rank, median and p99 of control times only) does not fit
 //! a summary that needs p5, p95 and a symmetric median, so the summary does not use it.
+//!
+//! ## Example
+//!
+//! 8 completed runs out of 10: the Wilson 95 % interval is [0.4902, 0.9433]
+//! (`scipy.stats.binomtest(8, 10).proportion_ci(method="wilson")` gives 0.4901624715366418,
+//! 0.9433178485456248); none out of 10 still allows up to 27.8 %.
+//!
+//! ```
+//! use quadctl::campaign::statistics::wilson;
+//!
+//! let p = wilson(8, 10)?;
+//! assert_eq!(p.estimate, 0.8);
+//! assert!((p.low - 0.4901624715366418).abs() < 1e-12);
+//! assert!((p.high - 0.9433178485456248).abs() < 1e-12);
+//! let none = wilson(0, 10)?;
+//! assert_eq!(none.low, 0.0);
+//! assert!((none.high - 0.27753279986288926).abs() < 1e-12); // scipy, as above
+//! assert!(wilson(11, 10).is_err()); // more successes than trials
+//! # Ok::<(), quadctl::campaign::statistics::StatsError>(())
+//! ```
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;

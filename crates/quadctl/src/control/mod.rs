@@ -16,6 +16,71 @@
 //! backstepping position part) and an [`AttitudeController`] (H∞, the backstepping attitude
 //! part). Gains are immutable validated values; controller state is only
 //! the integrators.
+//!
+//! ## Example: a controller outside the simulator
+//!
+//! The nonlinear H∞ attitude law (S21) with the paper's tuning, hovering with a roll of 0.1 rad
+//! against a zero reference: with η̇ = 0 and σ = 0 it reduces to τηa = −(b Ixx + a ωu⁻²) e, a
+//! restoring roll torque.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quadctl::control::{
+//!     AttitudeController, AttitudeInput, AttitudeReference, HinfAttitude, HinfTuning,
+//!     IntegralAction,
+//! };
+//! use quadctl::model::VehicleParams;
+//!
+//! let vehicle = VehicleParams::paper(); // Ixx = 0.004 kg·m²
+//! let tuning = HinfTuning::default(); // ω1 = 0.1, ω2 = 3, ω3 = 9, ωu = 1.5
+//! let mut hinf = HinfAttitude::new(&vehicle, &tuning, 0.001, IntegralAction::On)?;
+//! let input = AttitudeInput {
+//!     eta: Vector3::new(0.1, 0.0, 0.0),
+//!     eta_dot: Vector3::zeros(),
+//!     reference: AttitudeReference::constant(Vector3::zeros()),
+//!     torque_saturated: [false; 3],
+//! };
+//! let tau = hinf.update(&input)?;
+//! let a = (3.0_f64.powi(2) + 2.0 * 0.1 * 9.0).sqrt() / 0.1;
+//! let b = 9.0 / 0.1;
+//! let expected = -(b * 0.004 + a / 1.5_f64.powi(2)) * 0.1; // ≈ −1.497 N·m
+//! assert!((tau.x - expected).abs() < 1e-12 && tau.x < 0.0);
+//! assert!(tau.y.abs() < 1e-12 && tau.z.abs() < 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! The E-SSPC position controller (S13–S19) with the paper's tuning, at rest at the origin with
+//! the reference 1 m ahead (x) and 1 m up: more thrust than the weight, and a positive pitch
+//! (z up, R = Rz Ry Rx: θ > 0 tilts the thrust towards +x).
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quadctl::control::{CommandLimits, Esspc, EsspcTuning, IntegralAction, PositionController};
+//! use quadctl::model::{Measurement, VehicleParams};
+//! use quadctl::path::PathSample;
+//!
+//! let vehicle = VehicleParams::paper();
+//! let limits = CommandLimits::default();
+//! let mut esspc = Esspc::new(&vehicle, &EsspcTuning::default(), &limits, 0.05, IntegralAction::On)?;
+//! let at_rest = Measurement {
+//!     position: Vector3::zeros(),
+//!     velocity: Vector3::zeros(),
+//!     eta: Vector3::zeros(),
+//!     eta_dot: Vector3::zeros(),
+//! };
+//! let reference = PathSample {
+//!     position: Vector3::new(1.0, 0.0, 1.0),
+//!     velocity: Vector3::zeros(),
+//!     acceleration: Vector3::zeros(),
+//!     yaw: 0.0,
+//! };
+//! let command = esspc.update(&at_rest, &reference)?;
+//! assert!(command.thrust.is_finite() && command.attitude.iter().all(|v| v.is_finite()));
+//! assert!(command.thrust > vehicle.hover_thrust()); // U1 > m g = 7.26 N
+//! assert!(command.attitude.y > 0.0); // θc > 0: towards +x
+//! assert!(command.attitude.x.abs() < 1e-12); // φc = 0: no y error
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod backstepping;
 pub mod cascade;

@@ -25,6 +25,36 @@
 //! 4. α* = the largest α ∈ [0, 1] with c* a₀ + β* f_rp + α f_yaw in range.
 //!
 //! Pure functions of the request: nothing is allocated.
+//!
+//! ## Example
+//!
+//! The paper's vehicle on four rotors (`+` layout, arm l = 0.21 m): a feasible request comes
+//! back exactly, each Ω_cmd gives its f, and a yaw torque beyond reach is the first thing given
+//! up by `prioritized`.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quadctl::model::allocation::{AllocationMode, Allocator};
+//! use quadctl::model::presets::VehiclePreset;
+//!
+//! let rotors = VehiclePreset::Paper.rotors();
+//! let allocator = Allocator::from_rotors(&rotors, AllocationMode::Prioritized)?;
+//! let torque = Vector3::new(0.02, -0.01, 0.005); // τ_b [N·m]
+//! let a = allocator.allocate(7.26, &torque);
+//! assert!(!a.saturated);
+//! assert!((a.thrust - 7.26).abs() < 1e-12 && (a.torque_body - torque).amax() < 1e-12);
+//! // Rotor 2 at +y, rotor 4 at −y: τ_x = l (f₂ − f₄).
+//! assert!((a.thrusts[1] - a.thrusts[3] - 0.02 / 0.21).abs() < 1e-12);
+//! for i in 0..4 {
+//!     let f = rotors.k_eta * a.rotor_speed_commands[i].powi(2);
+//!     assert!((f - a.thrusts[i]).abs() < 1e-12);
+//! }
+//!
+//! let b = allocator.allocate(7.26, &Vector3::new(0.0, 0.0, 1.0)); // τ_z of 1 N·m: too much
+//! assert!(b.saturated && b.yaw_dropped);
+//! assert!((b.thrust - 7.26).abs() < 1e-9 && b.torque_body.z > 0.0 && b.torque_body.z < 1.0);
+//! # Ok::<(), quadctl::ConfigError>(())
+//! ```
 
 use super::rotor_geometry::{RotorGeometry, ROTORS};
 use crate::error::{ConfigError, Rule};

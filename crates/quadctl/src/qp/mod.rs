@@ -16,6 +16,30 @@
 //! A solve that stops early is not an error but a [`QpStatus`] (after Clarabel's status values);
 //! errors ([`QpError`]) are reserved for bad data: a size beyond the workspace, a non-finite
 //! entry, an H that is not positive definite.
+//!
+//! ## Example
+//!
+//! minimise ½ (x₁² + x₂²) − x₁ − x₂ subject to x₁ + x₂ ≤ 1: the unconstrained minimum (1, 1)
+//! breaks the row, so the solution is its projection (½, ½) with multiplier λ = ½
+//! (H x + f + Cᵀ λ = ½ − 1 + ½ = 0).
+//!
+//! ```
+//! use quadctl::qp::{ActiveSetSolver, QpProblem, QpSolver, QpStatus};
+//!
+//! let mut problem = QpProblem::new(2, 1)?;
+//! problem.set_hessian(0, 0, 1.0);
+//! problem.set_hessian(1, 1, 1.0);
+//! problem.linear_mut().copy_from_slice(&[-1.0, -1.0]);
+//! problem.set_row(0, &[1.0, 1.0], 1.0);
+//!
+//! let mut solver = ActiveSetSolver::new(2, 1, 10)?;
+//! let solution = solver.solve(&problem, &[])?;
+//! assert_eq!(solution.status(), QpStatus::Optimal);
+//! assert!((solution.x()[0] - 0.5).abs() < 1e-12 && (solution.x()[1] - 0.5).abs() < 1e-12);
+//! assert!((solution.multipliers()[0] - 0.5).abs() < 1e-12);
+//! assert_eq!(solution.active(), &[0]);
+//! # Ok::<(), quadctl::qp::QpError>(())
+//! ```
 
 pub mod active_set;
 pub mod clarabel;

@@ -31,6 +31,33 @@
 //! sequence has variance σ² for any h. Each filter starts at a draw from N(0, P). The draws
 //! come from ChaCha8 seeded with the scenario's seed, one stream per axis (u: 0, v: 1, w: 2), and
 //! `rand_distr::StandardNormal`: a run is bit-for-bit repeatable on every platform.
+//!
+//! ## Example
+//!
+//! Moderate turbulence at 10 m in a 5 m/s mean wind along x, sampled every millisecond: the same
+//! seed gives the same numbers, bit for bit; another seed other numbers.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quadctl::wind::dryden::{DrydenParams, DrydenTurbulence, W20_MODERATE};
+//!
+//! let params = DrydenParams::new(10.0, W20_MODERATE, 42);
+//! let mean = Vector3::new(5.0, 0.0, 0.0); // w̄ [m/s]
+//! let mut first = DrydenTurbulence::new(&params, &mean, 0.001)?;
+//! let mut second = DrydenTurbulence::new(&params, &mean, 0.001)?;
+//! let a: Vec<Vector3<f64>> = (0..100).map(|_| first.next_velocity()).collect();
+//! let b: Vec<Vector3<f64>> = (0..100).map(|_| second.next_velocity()).collect();
+//! assert_eq!(a, b);
+//! assert!(a.iter().all(|w| w.iter().all(|v| v.is_finite())));
+//! first.reset();
+//! assert_eq!(first.next_velocity(), a[0]);
+//!
+//! let mut other = DrydenTurbulence::new(&DrydenParams { seed: 43, ..params }, &mean, 0.001)?;
+//! assert_ne!(other.next_velocity(), a[0]);
+//! assert!((first.scales().sigma.z - 0.1 * W20_MODERATE).abs() < 1e-12); // σ_w = 0.1 W20
+//! assert_eq!(first.airspeed(), 5.0); // V = max(‖w̄‖, V_min)
+//! # Ok::<(), quadctl::ConfigError>(())
+//! ```
 
 use crate::error::{check, ConfigError, Rule};
 use nalgebra::{DMatrix, SMatrix, SVector, Vector3};

@@ -15,16 +15,30 @@
 //! *actual − reference*, except in backstepping, which follows its own paper (e1 = qd − q).
 //!
 //! ## Layout
-//! - [`model`]: kinematics, design model, plant, actuator, disturbances, parameters;
+//! - [`model`]: kinematics, design model, plant, actuator, disturbances, parameters, and the
+//!   rotor-level vehicle with its allocation (S24–S27);
 //! - [`wind`]: mean wind, wind gusts and Dryden turbulence (S28–S29);
 //! - [`integrate`]: one RK4 step;
-//! - [`control`]: the controllers (attitude-reference filter, nonlinear H∞);
-//! - [`docs`]: the documentation pages (models, control laws, simulation, metrics, file formats);
+//! - [`control`]: the controllers (trajectory generator, E-SSPC, attitude-reference filter,
+//!   nonlinear H∞, integral backstepping) and the [`control::Controller`] trait the simulator
+//!   flies;
 //! - [`qp`]: dense convex QP solvers for the constrained E-SSPC (S32): Goldfarb–Idnani active
 //!   set and the clarabel reference;
+//! - [`path`]: the reference paths (circle, pieces);
+//! - [`scenario`]: a run's description, its validation into a [`sim::Simulation`], and (feature
+//!   `toml`) reading scenario files;
+//! - [`sim`]: the multi-rate simulation loop, its rates, terminations and trace; [`grid`]: the
+//!   time grid of plant steps;
+//! - [`metrics`]: the performance indexes of a trace; [`analysis`]: steady error, overshoot,
+//!   distance to the path, settle time and verdicts;
+//! - [`campaign`]: seeded Monte Carlo campaigns and their statistics;
+//! - [`error`]: the typed errors;
+//! - [`docs`]: the documentation pages (models, control laws, simulation, metrics, file formats).
 //!
-//! Errors: configuration problems are [`error::ConfigError`] (with the scenario key), controller
-//! failures are [`error::ControlError`]; the library does not panic on bad input.
+//! Errors: configuration problems are [`error::ConfigError`] (with the dotted scenario key);
+//! library constructors report [`error::ParamError`] in their own parameter names, which the
+//! scenario layer maps to keys; controller failures are [`error::ControlError`]; the library does
+//! not panic on bad input.
 //!
 //! ## Example: build a scenario and fly it
 //!

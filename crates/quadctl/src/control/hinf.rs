@@ -11,7 +11,7 @@
 //!
 //! (S21) τηa = M(η) η̈r + C(η, η̇) η̇ − M(η) (a ė + b e) − (C(η, η̇) + ωu⁻² I) s,
 //! evaluated with the design model (nominal diagonal J) at the measured η, η̇. This is paper (28)
-//! with the sign of the integral term corrected (spec README, typo 1); it equals the K-form
+//! with the sign of the integral term corrected (docs/typos.md, typo 1); it equals the K-form
 //! (S22) τηa = M η̈r + C η̇ − M (K_D ė + K_P e + K_I σ) without needing M⁻¹.
 //!
 //! Without integral action ω3 = 0 and σ ≡ 0 (a = ω2/ω1, b = 0).

@@ -6,7 +6,7 @@
 //!
 //! - [`filter`]: the attitude-reference filter (S20);
 //! - [`hinf`]: the nonlinear H∞ attitude controller (S21–S22);
-//! - [`reference`]: the trajectory generator (S12);
+//! - [`reference`](mod@reference): the trajectory generator (S12);
 //! - [`esspc`]: the E-SSPC height and x–y controllers (S13–S18);
 //! - [`inversion`]: tilt limit and attitude inversion (S19);
 //! - [`backstepping`]: the integral backstepping baseline (S23);

@@ -3,6 +3,9 @@
 //! Policy (after OpEn and PX4): the library never panics on bad *input*.
 //! - A bad configuration is a [`ConfigError`]: the dotted key of the scenario file
 //!   (`controller.hinf.w1`), the rule it breaks and the offending value.
+//! - A library constructor that does not know the file format (a controller, a path) reports a
+//!   [`ParamError`] in its own parameter names (`w1`); the scenario layer turns it into the
+//!   [`ConfigError`] of the dotted key ([`ParamError::at`]).
 //! - A controller that meets a non-finite number, or cannot factorise its matrix, returns a
 //!   [`ControlError`]; the simulator ends the run with the `controller_error` termination.
 //! - A divergence of the *plant* is not an error but a termination status

@@ -12,10 +12,12 @@
 //! - [`backstepping`]: the integral backstepping baseline (S23);
 //! - [`cascade`]: position controller, filter and attitude controller composed.
 //!
-//! Two traits, because each has two implementations: a [`PositionController`] (E-SSPC, the
-//! backstepping position part) and an [`AttitudeController`] (H∞, the backstepping attitude
-//! part). Gains are immutable validated values; controller state is only
-//! the integrators.
+//! Two traits for the loops, because each has two implementations: a [`PositionController`]
+//! (E-SSPC, the backstepping position part) and an [`AttitudeController`] (H∞, the backstepping
+//! attitude part); and one for a whole flight controller, [`Controller`], which the simulator is
+//! generic over ([`Cascade`] composes a position and an attitude controller with the filter).
+//! Gains are immutable validated values; controller state is only the integrators (and the
+//! filter's state).
 //!
 //! ## Example: a controller outside the simulator
 //!

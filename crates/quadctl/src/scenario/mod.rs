@@ -2,7 +2,8 @@
 //! "Keys"), and its validation into a [`Simulation`].
 //!
 //! The types derive `serde` behind the `serde` feature, with `deny_unknown_fields` and the
-//! paper's values as defaults; parsing a file is the caller's business (the CLI reads TOML).
+//! paper's values as defaults; `load` (feature `toml`) reads a built-in name or a TOML file
+//! with `KEY=VALUE` overrides, for the command line, the campaigns and Python alike.
 //! [`Scenario::build`] checks every value and returns the first [`ConfigError`], which names the
 //! dotted key and the rule.
 //!

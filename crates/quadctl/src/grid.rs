@@ -16,7 +16,7 @@ pub const GRID_TOLERANCE: f64 = 1e-9;
 /// Largest step count of any time (beyond it t/h is no longer decided to 1e-9 anyway).
 pub const MAX_GRID_STEPS: f64 = 1e15;
 
-/// The number of steps of length `step` [s] in `t` [s], or an error naming `key` if `t` is not
+/// The number of steps of length `step` \[s\] in `t` \[s\], or an error naming `key` if `t` is not
 /// finite, negative, or not an integer multiple of `step` (called `step_name` in the message).
 ///
 /// # Errors

@@ -190,7 +190,7 @@ pub struct BacksteppingPosition {
 }
 
 impl BacksteppingPosition {
-    /// The position part for the design `vehicle`, updated every `step` = Δt [s].
+    /// The position part for the design `vehicle`, updated every `step` = Δt \[s\].
     ///
     /// # Errors
     /// A bad gain (`x[1]`, …), `step` not > 0 (`step`); bad vehicle or limits with their keys.
@@ -277,7 +277,7 @@ pub struct BacksteppingAttitude {
 }
 
 impl BacksteppingAttitude {
-    /// The attitude part for the design `vehicle`, updated every `h_att` [s].
+    /// The attitude part for the design `vehicle`, updated every `h_att` \[s\].
     ///
     /// # Errors
     /// A bad gain (`phi[1]`, …), `h_att` not > 0 (`step`); a bad vehicle with its keys.

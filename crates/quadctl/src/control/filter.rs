@@ -20,7 +20,7 @@ use nalgebra::{Matrix3, RowVector3, Vector3};
 /// The reference the attitude loop tracks.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttitudeReference {
-    /// ηr [rad].
+    /// ηr \[rad\].
     pub eta: Vector3<f64>,
     /// η̇r [rad/s].
     pub eta_dot: Vector3<f64>,
@@ -29,7 +29,7 @@ pub struct AttitudeReference {
 }
 
 impl AttitudeReference {
-    /// A constant reference at `eta` [rad].
+    /// A constant reference at `eta` \[rad\].
     pub fn constant(eta: Vector3<f64>) -> Self {
         Self {
             eta,
@@ -64,7 +64,7 @@ pub struct AttitudeFilter {
 }
 
 impl AttitudeFilter {
-    /// A filter of `kind` updated every `h_att` [s]. Starts at rest at η = 0; call
+    /// A filter of `kind` updated every `h_att` \[s\]. Starts at rest at η = 0; call
     /// [`AttitudeFilter::reset`] with the measured attitude before a run.
     ///
     /// # Errors
@@ -86,7 +86,7 @@ impl AttitudeFilter {
         })
     }
 
-    /// Φ and Γ of (S20) for bandwidth `omega` [rad/s] and step `h` [s], in closed form.
+    /// Φ and Γ of (S20) for bandwidth `omega` [rad/s] and step `h` \[s\], in closed form.
     pub fn discretise(omega: f64, h: f64) -> (Matrix3<f64>, Vector3<f64>) {
         let w = omega;
         let companion = Matrix3::new(
@@ -131,7 +131,7 @@ impl AttitudeFilter {
         }
     }
 
-    /// One inner update with the held command `eta_c` [rad]: returns the reference at t_k, then
+    /// One inner update with the held command `eta_c` \[rad\]: returns the reference at t_k, then
     /// advances to t_k + h_att (use, then advance). ψc is first unwrapped to within π of ψf,
     /// so a command crossing ±π does not send the filter the long way round. With
     /// [`FilterKind::None`] the command itself is returned, with zero derivatives.

@@ -164,7 +164,7 @@ pub struct HinfAttitude {
 }
 
 impl HinfAttitude {
-    /// A controller for the design `vehicle`, updated every `h_att` [s].
+    /// A controller for the design `vehicle`, updated every `h_att` \[s\].
     ///
     /// # Errors
     /// A bad tuning (`w1` … `wu`, see [`HinfGains::new`]), `h_att` not > 0 (`step`); a bad

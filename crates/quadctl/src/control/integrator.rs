@@ -52,7 +52,7 @@ pub struct Integrator {
 }
 
 impl Integrator {
-    /// Integrals of errors sampled every `step` [s].
+    /// Integrals of errors sampled every `step` \[s\].
     ///
     /// # Errors
     /// `step` not finite and > 0 (parameter `step`).

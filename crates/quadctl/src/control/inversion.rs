@@ -18,16 +18,16 @@ use nalgebra::{Vector2, Vector3};
 /// The result of (S19) steps 2–3.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TiltCommand {
-    /// φc [rad].
+    /// φc \[rad\].
     pub roll: f64,
-    /// θc [rad].
+    /// θc \[rad\].
     pub pitch: f64,
     /// ū was scaled to the tilt limit.
     pub limited: bool,
 }
 
 /// Scales ū to length sin(`tilt_max`) if longer, then inverts paper (43) with the measured yaw
-/// `psi` [rad]. A NaN in ū or ψ gives NaN angles (the guard of `position_command` refuses them).
+/// `psi` \[rad\]. A NaN in ū or ψ gives NaN angles (the guard of `position_command` refuses them).
 pub fn tilt_command(u_bar: Vector2<f64>, psi: f64, tilt_max: f64) -> TiltCommand {
     let limit = tilt_max.sin();
     let norm = u_bar.norm();

@@ -108,11 +108,11 @@ use nalgebra::Vector3;
 /// `tilt_max_rad`). A controller never reads the plant's actuator settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CommandLimits {
-    /// Lowest commanded thrust [N].
+    /// Lowest commanded thrust \[N\].
     pub thrust_min: f64,
-    /// Highest commanded thrust [N].
+    /// Highest commanded thrust \[N\].
     pub thrust_max: f64,
-    /// Largest total tilt acos(cθ cφ) commanded [rad], in (0, π/2).
+    /// Largest total tilt acos(cθ cφ) commanded \[rad\], in (0, π/2).
     pub tilt_max: f64,
 }
 
@@ -174,9 +174,9 @@ impl CommandLimits {
 /// What a position controller commands at one outer update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PositionCommand {
-    /// Thrust U1 after the controller's own clamp [N] (S19 step 1).
+    /// Thrust U1 after the controller's own clamp \[N\] (S19 step 1).
     pub thrust: f64,
-    /// Attitude command ηc = [φc, θc, ψc] [rad] (S19 steps 3–4).
+    /// Attitude command ηc = [φc, θc, ψc] \[rad\] (S19 steps 3–4).
     pub attitude: Vector3<f64>,
     /// The controller clamped U1 to its thrust limits.
     pub thrust_limited: bool,
@@ -236,7 +236,7 @@ pub trait PositionController: Send {
 /// What an attitude controller receives at one inner update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttitudeInput {
-    /// Measured η [rad].
+    /// Measured η \[rad\].
     pub eta: Vector3<f64>,
     /// Measured η̇ [rad/s].
     pub eta_dot: Vector3<f64>,
@@ -289,7 +289,7 @@ pub trait AttitudeController: Send {
 /// controller (for example a geometric one on SE(3)) implements this and flies in the simulator
 /// unchanged.
 pub trait Controller: Send + std::fmt::Debug {
-    /// Zeroes the controller's state before a run; `eta` [rad] is the measured attitude (the
+    /// Zeroes the controller's state before a run; `eta` \[rad\] is the measured attitude (the
     /// attitude reference starts there).
     fn reset(&mut self, eta: &Vector3<f64>);
 
@@ -304,7 +304,7 @@ pub trait Controller: Send + std::fmt::Debug {
         reference: &PathSample,
     ) -> Result<PositionCommand, ControlError>;
 
-    /// One inner update at h_att with the attitude command `eta_c` [rad] in force and the body
+    /// One inner update at h_att with the attitude command `eta_c` \[rad\] in force and the body
     /// torques the actuator clamped on the previous plant step: the attitude reference used
     /// (logged) and the generalised torque τηa [N·m], or the error that ends the run.
     fn attitude_update(

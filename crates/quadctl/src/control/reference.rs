@@ -33,7 +33,7 @@ crate::error::word_enum!(ReferenceThrust {
 /// The virtual vehicle's inputs at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ReferenceInputs {
-    /// U1r [N].
+    /// U1r \[N\].
     pub thrust: f64,
     /// uxr [–].
     pub ux: f64,

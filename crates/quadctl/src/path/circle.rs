@@ -40,8 +40,8 @@ impl Circle {
         }
     }
 
-    /// The circle of centre `center` [m], radius `radius` ≥ 0 [m], mean height `z_mean` [m],
-    /// height amplitude `z_amplitude` [m], period `period` > 0 [s] and yaw `yaw` [rad].
+    /// The circle of centre `center` \[m\], radius `radius` ≥ 0 \[m\], mean height `z_mean` \[m\],
+    /// height amplitude `z_amplitude` \[m\], period `period` > 0 \[s\] and yaw `yaw` \[rad\].
     ///
     /// # Errors
     /// A value that is not finite, a negative radius, a period not > 0; the parameter is named
@@ -65,32 +65,32 @@ impl Circle {
         })
     }
 
-    /// Centre [cx, cy] [m].
+    /// Centre [cx, cy] \[m\].
     pub fn center(&self) -> [f64; 2] {
         self.center
     }
 
-    /// Radius r [m].
+    /// Radius r \[m\].
     pub fn radius(&self) -> f64 {
         self.radius
     }
 
-    /// Mean height [m].
+    /// Mean height \[m\].
     pub fn z_mean(&self) -> f64 {
         self.z_mean
     }
 
-    /// Height amplitude [m].
+    /// Height amplitude \[m\].
     pub fn z_amplitude(&self) -> f64 {
         self.z_amplitude
     }
 
-    /// Period [s].
+    /// Period \[s\].
     pub fn period(&self) -> f64 {
         self.period
     }
 
-    /// Constant yaw ψr [rad].
+    /// Constant yaw ψr \[rad\].
     pub fn yaw(&self) -> f64 {
         self.yaw
     }

@@ -19,19 +19,19 @@ use nalgebra::Vector3;
 /// The reference at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PathSample {
-    /// ξr [m], inertial frame.
+    /// ξr \[m\], inertial frame.
     pub position: Vector3<f64>,
     /// ξ̇r [m/s].
     pub velocity: Vector3<f64>,
     /// ξ̈r [m/s²].
     pub acceleration: Vector3<f64>,
-    /// ψr [rad] (not wrapped; the logs wrap it).
+    /// ψr \[rad\] (not wrapped; the logs wrap it).
     pub yaw: f64,
 }
 
 /// A reference path. `sample` is pure.
 pub trait Path: Send + Sync + std::fmt::Debug {
-    /// The reference at time `t` [s].
+    /// The reference at time `t` \[s\].
     fn sample(&self, t: f64) -> PathSample;
 }
 
@@ -71,17 +71,17 @@ pub enum PathConfig {
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct CircleConfig {
-    /// Centre [cx, cy] [m] (default [0, 0]).
+    /// Centre [cx, cy] \[m\] (default [0, 0]).
     pub center_m: [f64; 2],
-    /// Radius r [m] (default 0.5).
+    /// Radius r \[m\] (default 0.5).
     pub radius_m: f64,
-    /// Mean height [m] (default 3).
+    /// Mean height \[m\] (default 3).
     pub z_mean_m: f64,
-    /// Height amplitude [m] (default 2): z = z_mean − z_amplitude cos ωt.
+    /// Height amplitude \[m\] (default 2): z = z_mean − z_amplitude cos ωt.
     pub z_amplitude_m: f64,
-    /// Period [s] (default 40), ω = 2π/period.
+    /// Period \[s\] (default 40), ω = 2π/period.
     pub period_s: f64,
-    /// Constant ψr [rad] (default 0).
+    /// Constant ψr \[rad\] (default 0).
     pub yaw_rad: f64,
 }
 
@@ -104,9 +104,9 @@ impl Default for CircleConfig {
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PiecesConfig {
-    /// Start point [m] (required).
+    /// Start point \[m\] (required).
     pub start_m: [f64; 3],
-    /// Initial ψr [rad] (default 0).
+    /// Initial ψr \[rad\] (default 0).
     pub start_yaw_rad: f64,
     /// The `[[path.piece]]` tables, in order.
     pub piece: Vec<PieceConfig>,

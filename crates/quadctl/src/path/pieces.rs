@@ -46,27 +46,27 @@ crate::error::word_enum!(PieceKind {
 pub enum PieceShape {
     /// Stay where the previous piece ended.
     Hold,
-    /// Straight to `to_m` [m] at constant velocity.
+    /// Straight to `to_m` \[m\] at constant velocity.
     Line {
-        /// End point [m].
+        /// End point \[m\].
         to_m: [f64; 3],
     },
-    /// Circular arc about `center_m` [x, y] [m] through `sweep_rad` [rad] (positive:
+    /// Circular arc about `center_m` [x, y] \[m\] through `sweep_rad` \[rad\] (positive:
     /// counter-clockwise) at constant angular rate, at constant z.
     Arc {
-        /// Centre [x, y] [m].
+        /// Centre [x, y] \[m\].
         center_m: [f64; 2],
-        /// Sweep [rad].
+        /// Sweep \[rad\].
         sweep_rad: f64,
     },
-    /// Jump to `to_m` [m] at the piece's start, then hold.
+    /// Jump to `to_m` \[m\] at the piece's start, then hold.
     Step {
-        /// The point jumped to [m].
+        /// The point jumped to \[m\].
         to_m: [f64; 3],
     },
-    /// To `to_m` [m] along the minimum-jerk profile.
+    /// To `to_m` \[m\] along the minimum-jerk profile.
     Smooth {
-        /// End point [m].
+        /// End point \[m\].
         to_m: [f64; 3],
     },
 }
@@ -92,15 +92,15 @@ pub struct PieceConfig {
     /// What the piece does (`kind` and its keys).
     #[cfg_attr(feature = "serde", serde(flatten))]
     pub shape: PieceShape,
-    /// Duration [s], > 0, a multiple of the plant step.
+    /// Duration \[s\], > 0, a multiple of the plant step.
     pub duration_s: f64,
-    /// ψr from this piece's start on [rad] (any kind).
+    /// ψr from this piece's start on \[rad\] (any kind).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub yaw_rad: Option<f64>,
 }
 
 impl PieceConfig {
-    /// A piece of `shape` lasting `duration_s` [s], without a yaw of its own.
+    /// A piece of `shape` lasting `duration_s` \[s\], without a yaw of its own.
     pub fn new(shape: PieceShape, duration_s: f64) -> Self {
         Self {
             shape,
@@ -187,8 +187,8 @@ impl Shape {
 }
 
 impl Pieces {
-    /// Builds the path from `start` [m] and `start_yaw` [rad]; durations are checked against the
-    /// plant step `h` [s].
+    /// Builds the path from `start` \[m\] and `start_yaw` \[rad\]; durations are checked against the
+    /// plant step `h` \[s\].
     ///
     /// # Errors
     /// The first bad value, named relative to the `[path]` table (`piece[2].duration_s`,
@@ -283,7 +283,7 @@ impl Pieces {
         Ok(Self { pieces })
     }
 
-    /// Total duration of the pieces [s].
+    /// Total duration of the pieces \[s\].
     pub fn duration(&self) -> f64 {
         self.pieces.last().map_or(0.0, |p| p.end)
     }

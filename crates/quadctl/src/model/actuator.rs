@@ -15,11 +15,11 @@ use nalgebra::Vector3;
 /// Limits of the `ideal` actuator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorLimits {
-    /// Lowest thrust U1 [N].
+    /// Lowest thrust U1 \[N\].
     pub thrust_min: f64,
-    /// Highest thrust U1 [N].
+    /// Highest thrust U1 \[N\].
     pub thrust_max: f64,
-    /// |τ_b,i| ≤ torque_max[i] [N·m], body axes.
+    /// |τ_b,i| ≤ torque_max\[i\] [N·m], body axes.
     pub torque_max: Vector3<f64>,
 }
 
@@ -53,7 +53,7 @@ impl Saturation {
 /// What the actuator applies to the plant over one hold interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AppliedInput {
-    /// Applied thrust U1 [N].
+    /// Applied thrust U1 \[N\].
     pub thrust: f64,
     /// Applied body torque τ_b [N·m].
     pub torque_body: Vector3<f64>,

@@ -77,9 +77,9 @@ pub enum AllocationMode {
 pub struct Allocation {
     /// Rotor-speed commands Ω_cmd [rad/s].
     pub rotor_speed_commands: Vector4<f64>,
-    /// The rotor thrusts f after clipping [N] (nominal coefficients).
+    /// The rotor thrusts f after clipping \[N\] (nominal coefficients).
     pub thrusts: Vector4<f64>,
-    /// Achieved collective thrust (A f)₁ [N].
+    /// Achieved collective thrust (A f)₁ \[N\].
     pub thrust: f64,
     /// Achieved body torque (A f)₂…₄ [N·m].
     pub torque_body: Vector3<f64>,
@@ -188,7 +188,7 @@ impl Allocator {
         &self.inverse
     }
 
-    /// The range of each rotor thrust [k_η Ω_min², k_η Ω_max²] [N].
+    /// The range of each rotor thrust [k_η Ω_min², k_η Ω_max²] \[N\].
     pub fn thrust_range(&self) -> (f64, f64) {
         (self.thrust_min, self.thrust_max)
     }
@@ -198,7 +198,7 @@ impl Allocator {
         self.mode
     }
 
-    /// (S27) for the request U1 [N], τ_b [N·m] (body frame). A non-finite request gives NaN
+    /// (S27) for the request U1 \[N\], τ_b [N·m] (body frame). A non-finite request gives NaN
     /// commands (never a limit value), so the simulator's non-finite check sees it.
     pub fn allocate(&self, thrust: f64, torque_body: &Vector3<f64>) -> Allocation {
         let request = Vector4::new(thrust, torque_body.x, torque_body.y, torque_body.z);
@@ -304,7 +304,7 @@ pub(crate) fn check_speed_range(speed_min: f64, speed_max: f64) -> Result<(), Co
     Ok(())
 }
 
-/// A of (S27) for a geometry and the ratio k_m/k_η [m].
+/// A of (S27) for a geometry and the ratio k_m/k_η \[m\].
 pub fn allocation_matrix(geometry: &RotorGeometry, torque_ratio: f64) -> Matrix4<f64> {
     let mut a = Matrix4::zeros();
     for (i, (r, s)) in geometry

@@ -193,7 +193,7 @@ pub fn body_from_generalized_torque(trig: &EulerTrig, tau_eta: &Vector3<f64>) ->
 }
 
 /// ξ̈ of the design model (S3) [m/s²]: (U1 R(η) e3 − m g e3 + A_ξ) / m.
-/// `thrust` U1 [N], `mass` m [kg], `gravity` g [m/s²], `force` A_ξ [N] in the inertial frame.
+/// `thrust` U1 \[N\], `mass` m \[kg\], `gravity` g [m/s²], `force` A_ξ \[N\] in the inertial frame.
 pub fn translational_acceleration(
     trig: &EulerTrig,
     thrust: f64,

@@ -9,11 +9,11 @@ use nalgebra::Vector3;
 /// One of the six disturbance channels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Channel {
-    /// Force along inertial x, Ax [N].
+    /// Force along inertial x, Ax \[N\].
     ForceX,
-    /// Force along inertial y, Ay [N].
+    /// Force along inertial y, Ay \[N\].
     ForceY,
-    /// Force along inertial z, Az [N].
+    /// Force along inertial z, Az \[N\].
     ForceZ,
     /// Torque about body x, Ap [N·m].
     TorqueX,
@@ -66,7 +66,7 @@ pub enum Profile {
 }
 
 impl Profile {
-    /// The value at plant step `k`, time `t` = k h [s].
+    /// The value at plant step `k`, time `t` = k h \[s\].
     #[inline]
     pub fn value(&self, k: u64, t: f64) -> f64 {
         match *self {
@@ -113,7 +113,7 @@ pub struct Disturbance {
 /// Force [N, inertial] and torque [N·m, body] acting on the plant over one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Wrench {
-    /// F_d in the inertial frame [N].
+    /// F_d in the inertial frame \[N\].
     pub force_w: Vector3<f64>,
     /// τ_d in the body frame [N·m].
     pub torque_b: Vector3<f64>,
@@ -131,7 +131,7 @@ impl Disturbances {
         Self { items }
     }
 
-    /// The total wrench at plant step `k`, t = k h [s].
+    /// The total wrench at plant step `k`, t = k h \[s\].
     #[inline]
     pub fn wrench(&self, k: u64, t: f64) -> Wrench {
         let mut w = Wrench::default();

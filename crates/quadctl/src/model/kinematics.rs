@@ -28,7 +28,7 @@ pub struct EulerTrig {
 }
 
 impl EulerTrig {
-    /// Trigonometric values of `eta` = [φ, θ, ψ] [rad].
+    /// Trigonometric values of `eta` = [φ, θ, ψ] \[rad\].
     #[inline]
     pub fn new(eta: &Vector3<f64>) -> Self {
         let (s_phi, c_phi) = eta[0].sin_cos();
@@ -130,7 +130,7 @@ pub fn euler_rate_matrix_inverse(eta: &Vector3<f64>) -> Matrix3<f64> {
     EulerTrig::new(eta).euler_rate_matrix_inverse()
 }
 
-/// Wraps an angle to (−π, π] [rad] (−π maps to +π). NaN stays NaN.
+/// Wraps an angle to (−π, π] \[rad\] (−π maps to +π). NaN stays NaN.
 #[inline]
 pub fn wrap_angle(angle: f64) -> f64 {
     use std::f64::consts::PI;
@@ -147,7 +147,7 @@ pub fn wrap_angle(angle: f64) -> f64 {
     a
 }
 
-/// e = η − ηr [rad] with the yaw error wrapped to (−π, π].
+/// e = η − ηr \[rad\] with the yaw error wrapped to (−π, π].
 #[inline]
 pub fn attitude_error(eta: &Vector3<f64>, reference: &Vector3<f64>) -> Vector3<f64> {
     let mut e = eta - reference;
@@ -155,7 +155,7 @@ pub fn attitude_error(eta: &Vector3<f64>, reference: &Vector3<f64>) -> Vector3<f
     e
 }
 
-/// Euler angles [φ, θ, ψ] [rad] of a unit quaternion (body → inertial) by the formulas of
+/// Euler angles [φ, θ, ψ] \[rad\] of a unit quaternion (body → inertial) by the formulas of
 /// docs/simulation.md, φ = atan2(R32, R33), θ = asin(clamp(−R31, −1, 1)), ψ = atan2(R21, R11) mapped
 /// to (−π, π], on the five entries of R(q) that they need.
 pub fn euler_from_quaternion(q: &UnitQuaternion<f64>) -> Vector3<f64> {

@@ -8,9 +8,9 @@ use nalgebra::{Matrix3, Vector3};
 /// Nominal parameters of the design model (paper §6).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleParams {
-    /// Mass m [kg].
+    /// Mass m \[kg\].
     pub mass: f64,
-    /// Arm length l [m] (kept for rotor-level actuators; unused by the `ideal` actuator).
+    /// Arm length l \[m\] (kept for rotor-level actuators; unused by the `ideal` actuator).
     pub arm_length: f64,
     /// Gravitational acceleration g [m/s²].
     pub gravity: f64,
@@ -42,7 +42,7 @@ impl VehicleParams {
         check::positive_all("vehicle.inertia_kg_m2", self.inertia.as_slice())
     }
 
-    /// Hover thrust m g [N].
+    /// Hover thrust m g \[N\].
     pub fn hover_thrust(&self) -> f64 {
         self.mass * self.gravity
     }
@@ -62,7 +62,7 @@ impl Default for VehicleParams {
 /// Parameters of the simulated plant (S8): m_p = (1 + δm) m, J_p = (1 + δJ) J_diag + J_cross.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantParams {
-    /// Mass m_p [kg].
+    /// Mass m_p \[kg\].
     pub mass: f64,
     /// Gravitational acceleration g [m/s²].
     pub gravity: f64,
@@ -101,7 +101,7 @@ impl PlantParams {
         )
     }
 
-    /// A plant with an explicit mass [kg] and inertia tensor [kg·m²] (symmetric positive
+    /// A plant with an explicit mass \[kg\] and inertia tensor [kg·m²] (symmetric positive
     /// definite, checked).
     ///
     /// # Errors

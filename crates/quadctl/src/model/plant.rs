@@ -24,7 +24,7 @@ use std::ops::{Add, Mul};
 /// The plant state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlantState {
-    /// Position p, inertial frame [m].
+    /// Position p, inertial frame \[m\].
     pub position: Vector3<f64>,
     /// Velocity v, inertial frame [m/s].
     pub velocity: Vector3<f64>,
@@ -37,11 +37,11 @@ pub struct PlantState {
 /// The full-state measurement the controllers receive (docs/model.md §3): p, v, η from q, η̇ = W⁻¹ ω.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Measurement {
-    /// Position [m].
+    /// Position \[m\].
     pub position: Vector3<f64>,
     /// Velocity [m/s].
     pub velocity: Vector3<f64>,
-    /// Euler angles η = [φ θ ψ] [rad], ψ in (−π, π].
+    /// Euler angles η = [φ θ ψ] \[rad\], ψ in (−π, π].
     pub eta: Vector3<f64>,
     /// Euler rates η̇ [rad/s].
     pub eta_dot: Vector3<f64>,
@@ -58,7 +58,7 @@ impl Measurement {
 }
 
 impl PlantState {
-    /// A state from position [m], velocity [m/s], Euler angles [rad] and body rate [rad/s].
+    /// A state from position \[m\], velocity [m/s], Euler angles \[rad\] and body rate [rad/s].
     pub fn from_euler(
         position: Vector3<f64>,
         velocity: Vector3<f64>,
@@ -73,7 +73,7 @@ impl PlantState {
         }
     }
 
-    /// Euler angles of the attitude [rad].
+    /// Euler angles of the attitude \[rad\].
     pub fn euler(&self) -> Vector3<f64> {
         euler_from_quaternion(&self.attitude)
     }
@@ -241,7 +241,7 @@ impl Plant {
         )
     }
 
-    /// One RK4 step of length `h` [s] with the input and the wrench held (zero-order hold,
+    /// One RK4 step of length `h` \[s\] with the input and the wrench held (zero-order hold,
     /// docs/simulation.md §2 step 5), then q renormalised.
     #[inline]
     pub fn step(
@@ -254,7 +254,7 @@ impl Plant {
         self.step_with(state, 0.0, h, |_, _| (*input, *wrench))
     }
 
-    /// One RK4 step from time `t` [s] where the input and the wrench may depend on the stage
+    /// One RK4 step from time `t` \[s\] where the input and the wrench may depend on the stage
     /// time and state (`inputs(t_stage, state_stage)`, the stage attitude normalised). Used to
     /// apply a generalised torque continuously, τ_b = W(η)⁻ᵀ τ_η(t), when comparing with the
     /// design model; the simulator holds them constant ([`Plant::step`]).

@@ -50,7 +50,7 @@ impl VehiclePreset {
         }
     }
 
-    /// The nominal vehicle: mass [kg], arm [m], g = 9.81 m/s², diagonal inertia [kg·m²].
+    /// The nominal vehicle: mass \[kg\], arm \[m\], g = 9.81 m/s², diagonal inertia [kg·m²].
     pub fn vehicle(self) -> VehicleParams {
         let (mass, arm_length, inertia) = match self {
             VehiclePreset::Paper => return VehicleParams::paper(),

@@ -13,7 +13,7 @@ use nalgebra::Vector3;
 /// Number of rotors.
 pub const ROTORS: usize = 4;
 
-/// Two rotors closer than this [m] are coincident (refused).
+/// Two rotors closer than this \[m\] are coincident (refused).
 pub const MIN_ROTOR_SEPARATION: f64 = 1e-6;
 
 /// A named layout (`vehicle.rotor_layout`).
@@ -35,7 +35,7 @@ pub struct RotorGeometry {
 }
 
 impl RotorGeometry {
-    /// A named layout with arm length `arm` [m] > 0.
+    /// A named layout with arm length `arm` \[m\] > 0.
     ///
     /// # Errors
     /// `arm` not finite and > 0 (`vehicle.arm_length_m`).

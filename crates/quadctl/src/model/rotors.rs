@@ -50,7 +50,7 @@ pub struct RotorParams {
     pub speed_min: f64,
     /// Highest rotor speed Ω_max [rad/s] (`rotor_speed_max_rad_s`).
     pub speed_max: f64,
-    /// Motor time constant τ_m [s] ≥ 0 (`motor_tau_s`; 0: no motor lag).
+    /// Motor time constant τ_m \[s\] ≥ 0 (`motor_tau_s`; 0: no motor lag).
     pub motor_tau: f64,
     /// Rotor inertia J_r [kg·m²] ≥ 0 (`rotor_inertia_kg_m2`, default 0).
     pub rotor_inertia: f64,
@@ -85,7 +85,7 @@ impl RotorParams {
         check::non_negative_all("vehicle.drag_coefficients", self.drag.as_slice())
     }
 
-    /// The speed at which the four rotors carry `weight` [N] together, √(weight / (4 k_η))
+    /// The speed at which the four rotors carry `weight` \[N\] together, √(weight / (4 k_η))
     /// [rad/s].
     pub fn hover_speed(&self, weight: f64) -> f64 {
         (weight / (ROTORS as f64 * self.k_eta)).sqrt()
@@ -111,7 +111,7 @@ impl RotorState {
 /// The rotor wrench of (S25), body frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RotorWrench {
-    /// F_b [N].
+    /// F_b \[N\].
     pub force_b: Vector3<f64>,
     /// M_b [N·m].
     pub torque_b: Vector3<f64>,
@@ -251,7 +251,7 @@ impl RotorPlant {
         }
     }
 
-    /// One RK4 step of length `h` [s] from `state` with the rotor-speed commands `commands`
+    /// One RK4 step of length `h` \[s\] from `state` with the rotor-speed commands `commands`
     /// [rad/s] (clipped here, S24), the wind `wind_w` [m/s, inertial] and the disturbance wrench
     /// `disturbance` held over the step; q renormalised after it. With τ_m = 0 the rotor
     /// speeds jump to the clipped commands at the start of the step.

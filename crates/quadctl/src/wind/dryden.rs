@@ -76,15 +76,15 @@ pub const W20_MODERATE: f64 = 15.4;
 pub const W20_SEVERE: f64 = 23.1;
 /// Default floor of the frozen-turbulence speed V_min [m/s] (S29).
 pub const DEFAULT_MIN_AIRSPEED: f64 = 1.0;
-/// Default altitude [m] (S29).
+/// Default altitude \[m\] (S29).
 pub const DEFAULT_ALTITUDE: f64 = 10.0;
-/// Valid altitude range of the low-altitude model [m] (S29: 3–300 m, inclusive).
+/// Valid altitude range of the low-altitude model \[m\] (S29: 3–300 m, inclusive).
 pub const ALTITUDE_RANGE: (f64, f64) = (3.0, 300.0);
 
 /// Inputs of the Dryden model (keys of `[wind.turbulence]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrydenParams {
-    /// Altitude h [m], 3–300 m (`altitude_m`, default 10).
+    /// Altitude h \[m\], 3–300 m (`altitude_m`, default 10).
     pub altitude: f64,
     /// Wind speed at 6 m, W20 [m/s] ≥ 0 (`w20_m_s`; light 7.7, moderate 15.4, severe 23.1).
     pub w20: f64,
@@ -95,7 +95,7 @@ pub struct DrydenParams {
 }
 
 impl DrydenParams {
-    /// At `altitude` [m] with `w20` [m/s] and `seed`, V_min = 1 m/s.
+    /// At `altitude` \[m\] with `w20` [m/s] and `seed`, V_min = 1 m/s.
     pub fn new(altitude: f64, w20: f64, seed: u64) -> Self {
         Self {
             altitude,
@@ -145,7 +145,7 @@ impl DrydenParams {
 pub struct DrydenScales {
     /// [σ_u, σ_v, σ_w] [m/s].
     pub sigma: Vector3<f64>,
-    /// [L_u, L_v, L_w] [m].
+    /// [L_u, L_v, L_w] \[m\].
     pub length: Vector3<f64>,
 }
 
@@ -179,7 +179,7 @@ pub struct ContinuousFilter {
 }
 
 impl ContinuousFilter {
-    /// The u filter σ √(2T) / (1 + T s), T = L/V [s].
+    /// The u filter σ √(2T) / (1 + T s), T = L/V \[s\].
     pub fn first_order(sigma: f64, time_constant: f64) -> Self {
         let t = time_constant;
         Self {
@@ -189,7 +189,7 @@ impl ContinuousFilter {
         }
     }
 
-    /// The v and w filter σ √T (1 + √3 T s) / (1 + T s)², T = L/V [s] (controllable form).
+    /// The v and w filter σ √T (1 + √3 T s) / (1 + T s)², T = L/V \[s\] (controllable form).
     pub fn second_order(sigma: f64, time_constant: f64) -> Self {
         let t = time_constant;
         let k = sigma * t.sqrt();
@@ -213,7 +213,7 @@ impl ContinuousFilter {
         Some((&p + p.transpose()) * 0.5)
     }
 
-    /// Van Loan's exact discretisation over a step `h` [s]: (Φ, Q) with Φ = e^{A h} and
+    /// Van Loan's exact discretisation over a step `h` \[s\]: (Φ, Q) with Φ = e^{A h} and
     /// Q = ∫₀ʰ e^{A s} B Bᵀ e^{Aᵀ s} ds, from exp([[−A, B Bᵀ], [0, Aᵀ]] h) = [[·, Φ⁻¹Q], [0, Φᵀ]].
     pub fn discretise(&self, h: f64) -> (DMatrix<f64>, DMatrix<f64>) {
         let n = self.a.nrows();
@@ -304,7 +304,7 @@ pub struct DrydenTurbulence {
 }
 
 impl DrydenTurbulence {
-    /// The generator for `params`, advected by `mean_wind` [m/s, inertial], sampled every `h` [s].
+    /// The generator for `params`, advected by `mean_wind` [m/s, inertial], sampled every `h` \[s\].
     ///
     /// # Errors
     /// Invalid `params` (see [`DrydenParams::validate`]), a non-finite mean wind

@@ -35,18 +35,18 @@ pub enum ProfileConfig {
     Pulse {
         /// The value [N or N·m].
         value: f64,
-        /// End [s], > start_s.
+        /// End \[s\], > start_s.
         end_s: f64,
     },
     /// `amplitude` · sin(2π `frequency_hz` t + `phase_rad`) for t ≥ `start_s` (and < `end_s`).
     Sine {
         /// Amplitude [N or N·m].
         amplitude: f64,
-        /// Frequency [Hz], ≥ 0.
+        /// Frequency \[Hz\], ≥ 0.
         frequency_hz: f64,
-        /// Phase [rad] (default 0).
+        /// Phase \[rad\] (default 0).
         phase_rad: f64,
-        /// End [s], > start_s (default: none).
+        /// End \[s\], > start_s (default: none).
         #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
         end_s: Option<f64>,
     },
@@ -73,7 +73,7 @@ impl ProfileConfig {
 pub struct DisturbanceConfig {
     /// Where it acts.
     pub channel: Channel,
-    /// Onset [s] (default 0).
+    /// Onset \[s\] (default 0).
     pub start_s: f64,
     /// Its time profile (`kind` and its keys).
     #[cfg_attr(feature = "serde", serde(flatten))]
@@ -81,7 +81,7 @@ pub struct DisturbanceConfig {
 }
 
 impl DisturbanceConfig {
-    /// A persistent step of `value` on `channel` from `start_s` [s] on (the paper's gusts).
+    /// A persistent step of `value` on `channel` from `start_s` \[s\] on (the paper's gusts).
     pub fn step(channel: Channel, value: f64, start_s: f64) -> Self {
         Self {
             channel,
@@ -90,7 +90,7 @@ impl DisturbanceConfig {
         }
     }
 
-    /// Validates the table (it is `disturbance[index]`) against the plant step `h` [s].
+    /// Validates the table (it is `disturbance[index]`) against the plant step `h` \[s\].
     ///
     /// # Errors
     /// The first value that breaks a rule, with its key (`disturbance[2].end_s`).

@@ -31,19 +31,19 @@ impl DivergenceReason {
 pub enum Termination {
     /// Ran to T.
     Completed,
-    /// Stopped at `t` [s] because of `reason`; `detail` says what was seen.
+    /// Stopped at `t` \[s\] because of `reason`; `detail` says what was seen.
     Diverged {
         /// Why.
         reason: DivergenceReason,
-        /// When [s] (the time of the first bad row).
+        /// When \[s\] (the time of the first bad row).
         t: f64,
         /// What, in words (e.g. `|θ| = 1.53 rad`).
         detail: String,
     },
-    /// Stopped at `t` [s] because the controller returned an error (a non-finite input or
+    /// Stopped at `t` \[s\] because the controller returned an error (a non-finite input or
     /// value, a matrix it could not factorise): the row at `t` holds NaN commands.
     ControllerError {
-        /// When [s].
+        /// When \[s\].
         t: f64,
         /// What the controller reported.
         cause: ControlError,
@@ -86,9 +86,9 @@ impl fmt::Display for Termination {
 /// The plant's validity set (S11).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ValidityLimits {
-    /// |φ|, |θ| must stay below this [rad] (π/2 − 0.05).
+    /// |φ|, |θ| must stay below this \[rad\] (π/2 − 0.05).
     pub max_tilt: f64,
-    /// ‖p − p_ref‖ must stay at or below this [m] (default 50).
+    /// ‖p − p_ref‖ must stay at or below this \[m\] (default 50).
     pub max_position_error: f64,
 }
 

@@ -91,27 +91,27 @@ impl Timing {
         })
     }
 
-    /// Plant step h [s].
+    /// Plant step h \[s\].
     pub fn plant_step(&self) -> f64 {
         self.h
     }
 
-    /// Attitude step h_att [s].
+    /// Attitude step h_att \[s\].
     pub fn attitude_step(&self) -> f64 {
         self.attitude_every as f64 * self.plant_step()
     }
 
-    /// Position step Δt [s].
+    /// Position step Δt \[s\].
     pub fn position_step(&self) -> f64 {
         self.position_every as f64 * self.plant_step()
     }
 
-    /// Duration T [s].
+    /// Duration T \[s\].
     pub fn duration(&self) -> f64 {
         self.time(self.steps)
     }
 
-    /// t_k = (k as f64) · h [s], never a running float sum.
+    /// t_k = (k as f64) · h \[s\], never a running float sum.
     #[inline]
     pub fn time(&self, k: u64) -> f64 {
         k as f64 * self.plant_step()

@@ -45,7 +45,7 @@ pub const MAX_HORIZON: usize = 500;
 /// The design of one axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisDesign {
-    /// Δt [s].
+    /// Δt \[s\].
     pub step: f64,
     /// Keep the integral state σ (3 states) or not (2 states).
     pub integral: bool,

@@ -45,7 +45,7 @@ pub const MAX_HORIZON: usize = 500;
 /// The design of one axis.
 #[derive(Debug, Clone, PartialEq)]
 pub struct AxisDesign {
-    /// Δt [s].
+    /// Δt \[s\].
     pub step: f64,
     /// Keep the integral state σ (3 states) or not (2 states).
     pub integral: bool,
@@ -271,6 +271,11 @@ impl AxisMpc {
 
     /// The first optimal move ũ*(0) for each state in `states` (1 or 2 axes sharing this model
     /// and β), by one factorisation of β² H₀ + r I in the workspace. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`ControlError::NotPositiveDefinite`] when β² H₀ + r I cannot be factorised,
+    /// [`ControlError::NonFiniteOutput`] when a move is not finite (e.g. a huge state); both
+    /// name `controller`.
     pub fn first_moves<const AXES: usize>(
         &mut self,
         beta: f64,

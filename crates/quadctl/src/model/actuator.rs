@@ -15,11 +15,11 @@ use nalgebra::Vector3;
 /// Limits of the `ideal` actuator.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorLimits {
-    /// Lowest thrust U1 [N].
+    /// Lowest thrust U1 \[N\].
     pub thrust_min: f64,
-    /// Highest thrust U1 [N].
+    /// Highest thrust U1 \[N\].
     pub thrust_max: f64,
-    /// |τ_b,i| ≤ torque_max[i] [N·m], body axes.
+    /// |τ_b,i| ≤ torque_max\[i\] [N·m], body axes.
     pub torque_max: Vector3<f64>,
 }
 
@@ -53,7 +53,7 @@ impl Saturation {
 /// What the actuator applies to the plant over one hold interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AppliedInput {
-    /// Applied thrust U1 [N].
+    /// Applied thrust U1 \[N\].
     pub thrust: f64,
     /// Applied body torque τ_b [N·m].
     pub torque_body: Vector3<f64>,
@@ -74,6 +74,10 @@ impl AppliedInput {
 
 impl ActuatorLimits {
     /// Checks the limits (keys of the `[plant]` table).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `plant.thrust_min_n` / `plant.thrust_max_n` for a non-finite bound
+    /// or U1,min ≥ U1,max, at `plant.torque_max_n_m[i]` for a bound that is not finite and > 0.
     pub fn validate(&self) -> Result<(), ConfigError> {
         check::finite("plant.thrust_min_n", self.thrust_min)?;
         check::finite("plant.thrust_max_n", self.thrust_max)?;

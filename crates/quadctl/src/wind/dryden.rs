@@ -31,6 +31,33 @@
 //! sequence has variance σ² for any h. Each filter starts at a draw from N(0, P). The draws
 //! come from ChaCha8 seeded with the scenario's seed, one stream per axis (u: 0, v: 1, w: 2), and
 //! `rand_distr::StandardNormal`: a run is bit-for-bit repeatable on every platform.
+//!
+//! ## Example
+//!
+//! Moderate turbulence at 10 m in a 5 m/s mean wind along x, sampled every millisecond: the same
+//! seed gives the same numbers, bit for bit; another seed other numbers.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quadctl::wind::dryden::{DrydenParams, DrydenTurbulence, W20_MODERATE};
+//!
+//! let params = DrydenParams::new(10.0, W20_MODERATE, 42);
+//! let mean = Vector3::new(5.0, 0.0, 0.0); // w̄ [m/s]
+//! let mut first = DrydenTurbulence::new(&params, &mean, 0.001)?;
+//! let mut second = DrydenTurbulence::new(&params, &mean, 0.001)?;
+//! let a: Vec<Vector3<f64>> = (0..100).map(|_| first.next_velocity()).collect();
+//! let b: Vec<Vector3<f64>> = (0..100).map(|_| second.next_velocity()).collect();
+//! assert_eq!(a, b);
+//! assert!(a.iter().all(|w| w.iter().all(|v| v.is_finite())));
+//! first.reset();
+//! assert_eq!(first.next_velocity(), a[0]);
+//!
+//! let mut other = DrydenTurbulence::new(&DrydenParams { seed: 43, ..params }, &mean, 0.001)?;
+//! assert_ne!(other.next_velocity(), a[0]);
+//! assert!((first.scales().sigma.z - 0.1 * W20_MODERATE).abs() < 1e-12); // σ_w = 0.1 W20
+//! assert_eq!(first.airspeed(), 5.0); // V = max(‖w̄‖, V_min)
+//! # Ok::<(), quadctl::ConfigError>(())
+//! ```
 
 use crate::error::{check, ConfigError, Rule};
 use nalgebra::{DMatrix, SMatrix, SVector, Vector3};
@@ -49,15 +76,15 @@ pub const W20_MODERATE: f64 = 15.4;
 pub const W20_SEVERE: f64 = 23.1;
 /// Default floor of the frozen-turbulence speed V_min [m/s] (S29).
 pub const DEFAULT_MIN_AIRSPEED: f64 = 1.0;
-/// Default altitude [m] (S29).
+/// Default altitude \[m\] (S29).
 pub const DEFAULT_ALTITUDE: f64 = 10.0;
-/// Valid altitude range of the low-altitude model [m] (S29: 3–300 m, inclusive).
+/// Valid altitude range of the low-altitude model \[m\] (S29: 3–300 m, inclusive).
 pub const ALTITUDE_RANGE: (f64, f64) = (3.0, 300.0);
 
 /// Inputs of the Dryden model (keys of `[wind.turbulence]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct DrydenParams {
-    /// Altitude h [m], 3–300 m (`altitude_m`, default 10).
+    /// Altitude h \[m\], 3–300 m (`altitude_m`, default 10).
     pub altitude: f64,
     /// Wind speed at 6 m, W20 [m/s] ≥ 0 (`w20_m_s`; light 7.7, moderate 15.4, severe 23.1).
     pub w20: f64,
@@ -68,7 +95,7 @@ pub struct DrydenParams {
 }
 
 impl DrydenParams {
-    /// At `altitude` [m] with `w20` [m/s] and `seed`, V_min = 1 m/s.
+    /// At `altitude` \[m\] with `w20` [m/s] and `seed`, V_min = 1 m/s.
     pub fn new(altitude: f64, w20: f64, seed: u64) -> Self {
         Self {
             altitude,
@@ -118,7 +145,7 @@ impl DrydenParams {
 pub struct DrydenScales {
     /// [σ_u, σ_v, σ_w] [m/s].
     pub sigma: Vector3<f64>,
-    /// [L_u, L_v, L_w] [m].
+    /// [L_u, L_v, L_w] \[m\].
     pub length: Vector3<f64>,
 }
 
@@ -152,7 +179,7 @@ pub struct ContinuousFilter {
 }
 
 impl ContinuousFilter {
-    /// The u filter σ √(2T) / (1 + T s), T = L/V [s].
+    /// The u filter σ √(2T) / (1 + T s), T = L/V \[s\].
     pub fn first_order(sigma: f64, time_constant: f64) -> Self {
         let t = time_constant;
         Self {
@@ -162,7 +189,7 @@ impl ContinuousFilter {
         }
     }
 
-    /// The v and w filter σ √T (1 + √3 T s) / (1 + T s)², T = L/V [s] (controllable form).
+    /// The v and w filter σ √T (1 + √3 T s) / (1 + T s)², T = L/V \[s\] (controllable form).
     pub fn second_order(sigma: f64, time_constant: f64) -> Self {
         let t = time_constant;
         let k = sigma * t.sqrt();
@@ -186,7 +213,7 @@ impl ContinuousFilter {
         Some((&p + p.transpose()) * 0.5)
     }
 
-    /// Van Loan's exact discretisation over a step `h` [s]: (Φ, Q) with Φ = e^{A h} and
+    /// Van Loan's exact discretisation over a step `h` \[s\]: (Φ, Q) with Φ = e^{A h} and
     /// Q = ∫₀ʰ e^{A s} B Bᵀ e^{Aᵀ s} ds, from exp([[−A, B Bᵀ], [0, Aᵀ]] h) = [[·, Φ⁻¹Q], [0, Φᵀ]].
     pub fn discretise(&self, h: f64) -> (DMatrix<f64>, DMatrix<f64>) {
         let n = self.a.nrows();
@@ -277,7 +304,7 @@ pub struct DrydenTurbulence {
 }
 
 impl DrydenTurbulence {
-    /// The generator for `params`, advected by `mean_wind` [m/s, inertial], sampled every `h` [s].
+    /// The generator for `params`, advected by `mean_wind` [m/s, inertial], sampled every `h` \[s\].
     ///
     /// # Errors
     /// Invalid `params` (see [`DrydenParams::validate`]), a non-finite mean wind

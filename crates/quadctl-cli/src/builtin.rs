@@ -7,6 +7,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "stretches",
         include_str!("../../../scenarios/stretches.toml"),
     ),
+    (
+        "circle-rotors",
+        include_str!("../../../scenarios/circle-rotors.toml"),
+    ),
+    (
+        "hover-gusty",
+        include_str!("../../../scenarios/hover-gusty.toml"),
+    ),
 ];
 
 /// The text of the built-in scenario `name`.

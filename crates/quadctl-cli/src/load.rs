@@ -258,6 +258,8 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, InputError> {
     for s in sets {
         apply_set(&mut doc, s)?;
     }
+    // A preset's controller tuning: defaults of the keys the file and --set leave out.
+    quadctl::scenario::vehicle::apply_preset_tuning(&mut doc);
     let with_set = |key: &str, message: String| {
         // A `--set` whose key is this key, or lies inside or around it, is named too.
         let from_set = sets.iter().find(|s| {

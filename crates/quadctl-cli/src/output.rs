@@ -51,6 +51,29 @@ pub const TRACE_COLUMNS: [&str; 36] = [
     "tilt_limited",
 ];
 
+/// The columns a rotor-plant run adds after [`TRACE_COLUMNS`] (docs/vehicle.md §7).
+pub const ROTOR_COLUMNS: [&str; 11] = [
+    "omega_1_rad_s",
+    "omega_2_rad_s",
+    "omega_3_rad_s",
+    "omega_4_rad_s",
+    "omega_cmd_1_rad_s",
+    "omega_cmd_2_rad_s",
+    "omega_cmd_3_rad_s",
+    "omega_cmd_4_rad_s",
+    "wind_x_m_s",
+    "wind_y_m_s",
+    "wind_z_m_s",
+];
+
+/// The numbers of one row in [`ROTOR_COLUMNS`] order.
+pub fn rotor_values(r: &TraceRow) -> [f64; 11] {
+    let (w, c, v) = (&r.rotors.speeds, &r.rotors.speed_commands, &r.rotors.wind);
+    [
+        w[0], w[1], w[2], w[3], c[0], c[1], c[2], c[3], v.x, v.y, v.z,
+    ]
+}
+
 /// The numbers of one row, in [`TRACE_COLUMNS`] order.
 pub fn row_values(r: &TraceRow) -> [f64; 36] {
     let flag = |b: bool| if b { 1.0 } else { 0.0 };
@@ -105,19 +128,23 @@ pub fn write_number(out: &mut String, x: f64) {
     }
 }
 
-/// Writes `trace.csv`: every `log_every`-th row and always the last.
-pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64) -> Result<()> {
+/// Writes `trace.csv`: every `log_every`-th row and always the last; with `rotors` the
+/// [`ROTOR_COLUMNS`] after the others.
+pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64, rotors: bool) -> Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut w = csv::Writer::from_writer(std::io::BufWriter::with_capacity(1 << 20, file));
-    w.write_record(TRACE_COLUMNS)?;
-    let mut fields: Vec<String> = vec![String::with_capacity(24); TRACE_COLUMNS.len()];
+    let extra: &[&str] = if rotors { &ROTOR_COLUMNS } else { &[] };
+    w.write_record(TRACE_COLUMNS.iter().chain(extra))?;
+    let mut fields: Vec<String> =
+        vec![String::with_capacity(24); TRACE_COLUMNS.len() + extra.len()];
     let last = rows.len().saturating_sub(1);
     for (i, r) in rows.iter().enumerate() {
         if i % log_every.max(1) as usize != 0 && i != last {
             continue;
         }
-        for (field, v) in fields.iter_mut().zip(row_values(r)) {
+        let values = row_values(r).into_iter().chain(rotor_values(r));
+        for (field, v) in fields.iter_mut().zip(values) {
             field.clear();
             write_number(field, v);
         }
@@ -225,6 +252,7 @@ pub fn write_run(
         &dir.join("trace.csv"),
         &run.trace.rows,
         scenario.simulation.log_every,
+        run.allocation.is_some(),
     )?;
     let write = |name: &str, text: String| {
         let p = dir.join(name);

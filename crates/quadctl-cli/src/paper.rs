@@ -117,7 +117,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         .zip(scenarios)
         .map(|(g, scenario)| {
             let output = run::simulate(&scenario)?;
-            let metrics = metrics::compute(&output.trace);
+            let metrics = metrics::compute_run(&output);
             let control_time = metrics::control_time(&output.control_times);
             output::write_run(
                 &dir.join("runs").join(&g.name),

@@ -34,7 +34,7 @@ fn output_failure(e: anyhow::Error) -> Failure {
 pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(), Failure> {
     let dir = out.unwrap_or_else(|| default_out(s));
     let run = simulate(s)?;
-    let m = metrics::compute(&run.trace);
+    let m = metrics::compute_run(&run);
     let times = metrics::control_time(&run.control_times);
     output::write_run(&dir, s, &run, &m, &times).map_err(output_failure)?;
     if plot {

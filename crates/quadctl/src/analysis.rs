@@ -119,6 +119,17 @@ pub fn max_error(trace: &Trace, window: Window, signal: Signal) -> f64 {
         .fold(0.0, f64::max)
 }
 
+/// Root mean square of ‖`signal`'s error‖ over the rows of `window` [m or rad] (the rows are
+/// equally spaced in a trace; 0 for an empty window).
+pub fn rms_error(trace: &Trace, window: Window, signal: Signal) -> f64 {
+    let rows = window.rows(trace);
+    if rows.is_empty() {
+        return 0.0;
+    }
+    let sum: f64 = rows.iter().map(|r| signal.error(r).norm_squared()).sum();
+    (sum / rows.len() as f64).sqrt()
+}
+
 /// The largest position and attitude error over a window.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyError {
@@ -277,7 +288,18 @@ mod tests {
             position_update: true,
             thrust_limited: false,
             tilt_limited: false,
+            rotors: Default::default(),
         }
+    }
+
+    #[test]
+    fn rms_error_is_the_root_mean_square_of_the_error_norm() {
+        // Rows t ≥ 1.5 s (k = 3 … 8): x errors −0.125, 0.02, 0.01, −0.004, 0.003, 0.001, y 0.
+        let ex: [f64; 6] = [-0.125, 0.02, 0.01, -0.004, 0.003, 0.001];
+        let want = (ex.iter().map(|e| e * e).sum::<f64>() / 6.0).sqrt();
+        let got = rms_error(&trace(), Window::From(1.5), Signal::Position);
+        assert!((got - want).abs() < 1e-15, "{got} vs {want}");
+        assert_eq!(rms_error(&trace(), Window::From(9.0), Signal::Position), 0.0);
     }
 
     /// Rows k = 0 … 8, h = 0.5 s (t = 0 … 4 s): x error 1, −0.5, 0.25, −0.125, 0.02, 0.01,

@@ -18,7 +18,8 @@
 //! [`control_time`] gives the median and 99th percentile of one position / attitude update [µs].
 
 use crate::analysis::Window;
-use crate::sim::{ControlTimes, Trace, TraceRow};
+use crate::model::allocation::AllocationMode;
+use crate::sim::{ControlTimes, RunOutput, Trace, TraceRow};
 
 pub use crate::analysis::usable_rows;
 
@@ -125,6 +126,20 @@ pub struct Metrics {
     pub thrust_limit_fraction: f64,
     /// Fraction of position updates with ū scaled to the tilt limit.
     pub tilt_limit_fraction: f64,
+    /// Rotor plant only (docs/vehicle.md §7): fraction of attitude updates whose allocation
+    /// clipped some rotor thrust (S27), counted over the plant steps that hold them.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub rotor_saturation_fraction: Option<f64>,
+    /// Rotor plant with `prioritized` allocation only: fraction of attitude updates that gave
+    /// up yaw torque, counted the same way.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub allocation_yaw_dropped_fraction: Option<f64>,
 }
 
 fn errors(row: &TraceRow) -> [f64; 6] {
@@ -165,6 +180,38 @@ pub fn control_time(times: &ControlTimes) -> ControlTime {
     ControlTime {
         position: percentiles(&times.position_us),
         attitude: percentiles(&times.attitude_us),
+    }
+}
+
+/// [`compute`] for a run, with the rotor plant's indexes (docs/vehicle.md §7) when it flew on
+/// rotors: `rotor_saturation_fraction`, and `allocation_yaw_dropped_fraction` with `prioritized`
+/// allocation.
+pub fn compute_run(run: &RunOutput) -> Metrics {
+    let mut m = compute(&run.trace);
+    if let Some(mode) = run.allocation {
+        let steps = integrated_rows(&run.trace);
+        let share = |f: fn(&TraceRow) -> bool| {
+            if steps.is_empty() {
+                0.0
+            } else {
+                steps.iter().filter(|r| f(r)).count() as f64 / steps.len() as f64
+            }
+        };
+        m.rotor_saturation_fraction = Some(share(|r| r.rotors.saturated));
+        m.allocation_yaw_dropped_fraction =
+            (mode == AllocationMode::Prioritized).then(|| share(|r| r.rotors.yaw_dropped));
+    }
+    m
+}
+
+/// The rows followed by an integration step: every usable row if the trace was cut at a
+/// non-finite row (all of them were integrated), else all but the last row.
+fn integrated_rows(trace: &Trace) -> &[TraceRow] {
+    let rows = usable_rows(trace);
+    if rows.len() < trace.rows.len() || rows.is_empty() {
+        rows
+    } else {
+        &rows[..rows.len() - 1]
     }
 }
 
@@ -225,13 +272,7 @@ pub fn compute(trace: &Trace) -> Metrics {
         tau_theta: iadu[2],
         tau_psi: iadu[3],
     };
-    // Plant steps are the rows followed by an integration step: every row used if the trace was
-    // cut at a non-finite row (all of them were integrated), else all but the last row.
-    let steps = if rows.len() < trace.rows.len() {
-        rows
-    } else {
-        &rows[..rows.len() - 1]
-    };
+    let steps = integrated_rows(trace);
     if !steps.is_empty() {
         m.actuator_saturation_fraction =
             steps.iter().filter(|r| r.actuator_saturated).count() as f64 / steps.len() as f64;

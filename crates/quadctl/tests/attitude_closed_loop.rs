@@ -9,10 +9,11 @@ use quadctl::control::{
     PositionController,
 };
 use quadctl::model::{
-    ActuatorLimits, Channel, Disturbance, Disturbances, Measurement, Plant, PlantParams,
+    ActuatorLimits, PlantModel, Channel, Disturbance, Disturbances, Measurement, Plant, PlantParams,
     PlantState, Profile, VehicleParams,
 };
 use quadctl::path::{Path, PathSample};
+use quadctl::wind::WindField;
 use quadctl::sim::{RunOutput, Simulation, Timing, ValidityLimits};
 use quadctl::ControlError;
 
@@ -89,8 +90,11 @@ fn fly(case: Case) -> RunOutput {
     );
     let mut sim = Simulation {
         timing: Timing::new(h, h, 0.05, case.duration).unwrap(),
-        plant: Plant::new(plant),
-        actuator: ActuatorLimits::default(),
+        plant: PlantModel::Ideal {
+            plant: Plant::new(plant),
+            actuator: ActuatorLimits::default(),
+        },
+        wind: WindField::calm(),
         disturbances,
         path: Box::new(Stay),
         controller: Cascade::new(
@@ -103,7 +107,8 @@ fn fly(case: Case) -> RunOutput {
             Vector3::zeros(),
             Vector3::zeros(),
             Vector3::zeros(),
-        ),
+        )
+        .into(),
         limits: ValidityLimits {
             max_position_error: 1e6,
             ..ValidityLimits::default()

@@ -25,6 +25,7 @@ fn row(k: u64, t: f64, ex: f64, ephi: f64, u1: f64, tau_phi: f64) -> TraceRow {
         position_update: k.is_multiple_of(2),
         thrust_limited: k == 2,
         tilt_limited: false,
+        rotors: Default::default(),
     }
 }
 

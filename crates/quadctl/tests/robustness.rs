@@ -76,7 +76,9 @@ fn a_tilt_limit_near_half_pi_ends_the_run_by_tilt() {
 #[test]
 fn a_tiny_thrust_limit_ends_the_run_by_position() {
     let mut s = builtin("circle");
-    s.plant.thrust_max_n = 0.5;
+    if let quadctl::scenario::PlantModelConfig::Ideal { thrust_max_n, .. } = &mut s.plant.model {
+        *thrust_max_n = 0.5;
+    }
     let out = run(&s);
     let (reason, t) = diverged(&out);
     assert_eq!(reason, DivergenceReason::Position);

@@ -64,6 +64,7 @@ impl Results<'_> {
             let s = &f.scenario;
             let c = &s.controller;
             let p = &s.plant;
+            let a = p.actuator().unwrap_or_default();
             d.push(Block::Heading(
                 1,
                 "Settings the paper leaves open, and ours".into(),
@@ -79,7 +80,7 @@ impl Results<'_> {
                 ),
                 format!(
                     "Actuator: thrust in [{}, {}] N, body torques within ±[{}, {}, {}] N·m; controller tilt limit {} rad.",
-                    num(p.thrust_min_n), num(p.thrust_max_n), num(p.torque_max_n_m[0]), num(p.torque_max_n_m[1]), num(p.torque_max_n_m[2]), num(c.tilt_max_rad)
+                    num(a.thrust_min), num(a.thrust_max), num(a.torque_max[0]), num(a.torque_max[1]), num(a.torque_max[2]), num(c.tilt_max_rad)
                 ),
                 format!(
                     "Attitude references: a third-order reference filter, ωf = {} rad/s, gives φr, θr, ψr and their derivatives; attitude errors are measured against it.",

@@ -71,6 +71,16 @@ impl VehicleState {
     }
 }
 
+impl From<PlantState> for VehicleState {
+    /// The body state with the rotors at rest (all the ideal plant needs).
+    fn from(body: PlantState) -> Self {
+        Self {
+            body,
+            rotor_speeds: Vector4::zeros(),
+        }
+    }
+}
+
 /// What the plant applies until the next inner update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuation {

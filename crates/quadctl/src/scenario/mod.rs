@@ -12,19 +12,24 @@
 
 pub mod disturbance;
 pub mod tables;
+pub mod vehicle;
+pub mod wind;
 
 pub use disturbance::{DisturbanceConfig, DisturbanceKind};
 pub use tables::{
-    ActuatorKind, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
-    PlantConfig, SimulationConfig, TerminationConfig, TimingConfig, VehicleConfig,
+    ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
+    SimulationConfig, TerminationConfig, TimingConfig,
 };
+pub use vehicle::{ActuatorKind, PlantConfig, PlantModelConfig, VehicleConfig};
+pub use wind::{TurbulenceConfig, TurbulenceModel, WindConfig, WindGustConfig};
 
 use crate::control::backstepping::{BacksteppingAttitude, BacksteppingPosition};
 use crate::control::{
     AttitudeController, AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionController,
 };
 use crate::error::{check, ConfigError, Rule};
-use crate::model::{Disturbances, Plant};
+use crate::model::{Disturbances, PlantKind};
+use crate::wind::WindField;
 use crate::path::PathConfig;
 use crate::sim::{Simulation, Timing};
 
@@ -66,6 +71,9 @@ pub struct Scenario {
     /// `[termination]`.
     #[cfg_attr(feature = "serde", serde(default))]
     pub termination: TerminationConfig,
+    /// `[wind]` (S28–S29; felt by the rotor plant only).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub wind: WindConfig,
 }
 
 impl Scenario {
@@ -75,6 +83,8 @@ impl Scenario {
         let mut r = self.clone();
         r.path = self.path.resolved();
         r.disturbance = self.disturbance.iter().map(|d| d.resolved()).collect();
+        r.vehicle = self.vehicle.resolved(self.plant.kind());
+        r.wind = self.wind.resolved();
         r
     }
 
@@ -100,9 +110,14 @@ impl Scenario {
         let timing = self.timing()?;
         let h = timing.plant_step();
         let vehicle = self.vehicle.params()?;
-        let plant = Plant::new(self.plant.params(&vehicle)?);
-        let actuator = self.plant.actuator()?;
-        let initial = self.initial.state()?;
+        let plant = self.plant.build(&self.vehicle)?;
+        // The rotor plant starts with its rotors at the speed that carries the nominal weight.
+        let initial = plant.initial_state(self.initial.state()?, vehicle.hover_thrust());
+        let wind_spec = self.wind.spec(h)?;
+        let wind = match plant.kind() {
+            PlantKind::Rotors => WindField::new(&wind_spec, h)?,
+            PlantKind::Ideal => WindField::calm(),
+        };
         let path = self.path.build(h)?;
         // Extreme path parameters (a period of 1e-300 s) can overflow its derivatives: refuse a
         // path that is not finite at the start or the end rather than fly a NaN.
@@ -167,8 +182,8 @@ impl Scenario {
         Ok(Simulation {
             timing,
             plant,
-            actuator,
             disturbances,
+            wind,
             path,
             controller: Cascade::new(position, filter, attitude),
             initial,

@@ -3,7 +3,7 @@
 
 use crate::control::{CommandLimits, EsspcTuning, FilterKind, HinfTuning};
 use crate::error::{check, ConfigError, Rule};
-use crate::model::{ActuatorLimits, PlantParams, PlantState, VehicleParams};
+use crate::model::PlantState;
 use crate::sim::ValidityLimits;
 use nalgebra::Vector3;
 
@@ -28,116 +28,6 @@ impl Default for TimingConfig {
             attitude_step_s: 0.001,
             position_step_s: 0.05,
         }
-    }
-}
-
-/// `[vehicle]`: the nominal (design) vehicle.
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
-pub struct VehicleConfig {
-    /// m [kg].
-    pub mass_kg: f64,
-    /// l [m].
-    pub arm_length_m: f64,
-    /// g [m/s²].
-    pub gravity_m_s2: f64,
-    /// [Ixx, Iyy, Izz] [kg·m²].
-    pub inertia_kg_m2: [f64; 3],
-}
-
-impl Default for VehicleConfig {
-    fn default() -> Self {
-        let v = VehicleParams::paper();
-        Self {
-            mass_kg: v.mass,
-            arm_length_m: v.arm_length,
-            gravity_m_s2: v.gravity,
-            inertia_kg_m2: [v.inertia.x, v.inertia.y, v.inertia.z],
-        }
-    }
-}
-
-impl VehicleConfig {
-    /// The validated design vehicle.
-    pub fn params(&self) -> Result<VehicleParams, ConfigError> {
-        let v = VehicleParams {
-            mass: self.mass_kg,
-            arm_length: self.arm_length_m,
-            gravity: self.gravity_m_s2,
-            inertia: Vector3::from(self.inertia_kg_m2),
-        };
-        v.validate()?;
-        Ok(v)
-    }
-}
-
-/// `plant.actuator`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
-pub enum ActuatorKind {
-    /// Thrust and body torques applied directly, clamped (S9).
-    #[default]
-    Ideal,
-}
-
-/// `[plant]`: the simulated vehicle (S8) and its actuator (S9).
-#[derive(Debug, Clone, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
-pub struct PlantConfig {
-    /// 1 + δm.
-    pub mass_scale: f64,
-    /// 1 + δJ.
-    pub inertia_scale: f64,
-    /// [Ixy, Ixz, Iyz] [kg·m²].
-    pub cross_inertia_kg_m2: [f64; 3],
-    /// Actuator model.
-    pub actuator: ActuatorKind,
-    /// Lowest thrust [N].
-    pub thrust_min_n: f64,
-    /// Highest thrust [N].
-    pub thrust_max_n: f64,
-    /// Body torque limits [N·m].
-    pub torque_max_n_m: [f64; 3],
-}
-
-impl Default for PlantConfig {
-    fn default() -> Self {
-        let a = ActuatorLimits::default();
-        Self {
-            mass_scale: 1.0,
-            inertia_scale: 1.0,
-            cross_inertia_kg_m2: [2.0e-4, 4.0e-4, 3.0e-4],
-            actuator: ActuatorKind::Ideal,
-            thrust_min_n: a.thrust_min,
-            thrust_max_n: a.thrust_max,
-            torque_max_n_m: [a.torque_max.x, a.torque_max.y, a.torque_max.z],
-        }
-    }
-}
-
-impl PlantConfig {
-    /// The validated plant parameters for the nominal `vehicle`.
-    pub fn params(&self, vehicle: &VehicleParams) -> Result<PlantParams, ConfigError> {
-        PlantParams::new(
-            vehicle,
-            self.mass_scale,
-            self.inertia_scale,
-            self.cross_inertia_kg_m2,
-        )
-    }
-
-    /// The validated actuator limits.
-    pub fn actuator(&self) -> Result<ActuatorLimits, ConfigError> {
-        let a = ActuatorLimits {
-            thrust_min: self.thrust_min_n,
-            thrust_max: self.thrust_max_n,
-            torque_max: Vector3::from(self.torque_max_n_m),
-        };
-        a.validate()?;
-        Ok(a)
     }
 }
 

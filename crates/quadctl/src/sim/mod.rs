@@ -9,4 +9,4 @@ pub mod trace;
 pub use runner::{ControlTimes, RunOutput, Simulation, ATTITUDE_TIMING_EVERY};
 pub use termination::{DivergenceReason, Termination, ValidityLimits};
 pub use timing::Timing;
-pub use trace::{Trace, TraceRow};
+pub use trace::{RotorRow, Trace, TraceRow};

@@ -5,8 +5,10 @@
 //! 3. if k is a multiple of h_att/h: the attitude controller with the filter's state at t_k,
 //!    then the filter advances (S20) → τηa;
 //! 4. a non-finite command (or a controller error) stops the run `non_finite` at t_k; otherwise
-//!    the actuator (S9) maps and clamps it, held until the next update;
-//! 5. RK4 from t_k to t_k+1 with the disturbances held at their value at t_k; q renormalised;
+//!    the actuator (S9) maps and clamps it — on the rotor plant the allocation (S27) turns it
+//!    into rotor-speed commands —, held until the next update;
+//! 5. RK4 from t_k to t_k+1 with the disturbances and the wind (S28) held at their value at t_k;
+//!    q renormalised;
 //! 6. the validity check (S11) on the new state; on failure the run stops at t_k+1.
 //!
 //! Nothing is allocated inside the loop: the trace and the timing buffers are reserved before it
@@ -14,12 +16,16 @@
 
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
-use super::trace::{Trace, TraceRow};
+use super::trace::{RotorRow, Trace, TraceRow};
 use crate::control::{AttitudeReference, Cascade, PositionCommand};
+use crate::model::allocation::AllocationMode;
 use crate::model::kinematics::wrap_angle;
-use crate::model::{ActuatorLimits, AppliedInput, Disturbances, Measurement, Plant, PlantState};
+use crate::model::{
+    Actuation, AppliedInput, Disturbances, Measurement, PlantModel, PlantState, VehicleState,
+};
 use crate::path::{Path, PathSample};
-use nalgebra::Vector3;
+use crate::wind::WindField;
+use nalgebra::{Vector3, Vector4};
 use std::time::Instant;
 
 /// Every position update is timed, and every n-th attitude update: two clock reads cost
@@ -33,18 +39,19 @@ pub const ATTITUDE_TIMING_EVERY: u64 = 8;
 pub struct Simulation {
     /// Rates and duration.
     pub timing: Timing,
-    /// The plant (S7–S8).
-    pub plant: Plant,
-    /// Actuator limits (S9).
-    pub actuator: ActuatorLimits,
+    /// The plant: ideal (S7–S9) or rotor-level (S24–S27).
+    pub plant: PlantModel,
     /// Disturbances (S10).
     pub disturbances: Disturbances,
+    /// The wind (S28–S29), sampled once per plant step (only the rotor plant feels it).
+    pub wind: WindField,
     /// The reference path.
     pub path: Box<dyn Path>,
     /// The controllers.
     pub controller: Cascade,
-    /// The initial plant state.
-    pub initial: PlantState,
+    /// The initial plant state (on the rotor plant with its rotor speeds, see
+    /// [`PlantModel::initial_state`]; a [`PlantState`] converts with zero rotor speeds).
+    pub initial: VehicleState,
     /// The validity set (S11).
     pub limits: ValidityLimits,
     /// Measure the wall time of the controller updates (docs/metrics.md "control time"): every
@@ -72,6 +79,8 @@ pub struct RunOutput {
     pub control_times: ControlTimes,
     /// The rates the run used.
     pub timing: Timing,
+    /// The allocation mode when the run flew the rotor plant (`None` on the ideal plant).
+    pub allocation: Option<AllocationMode>,
 }
 
 /// The commands in force.
@@ -80,7 +89,9 @@ struct Held {
     position: PositionCommand,
     torque: Vector3<f64>,
     reference: AttitudeReference,
-    applied: AppliedInput,
+    actuation: Actuation,
+    /// The wind held over the step [m/s, inertial].
+    wind: Vector3<f64>,
 }
 
 impl Simulation {
@@ -105,9 +116,10 @@ impl Simulation {
         }
 
         let mut state = self.initial;
+        self.wind.reset();
         // The measurement of the current state, computed once per step (it also serves the
         // validity check of the step before).
-        let (mut m, mut trig) = state.measure_with_trig();
+        let (mut m, mut trig) = state.body.measure_with_trig();
         self.controller.reset(&m.eta);
         let mut held = Held {
             position: PositionCommand {
@@ -118,7 +130,13 @@ impl Simulation {
             },
             torque: Vector3::zeros(),
             reference: self.controller.filter_state(),
-            applied: AppliedInput::zero(),
+            actuation: Actuation {
+                applied: AppliedInput::zero(),
+                rotor_speed_commands: Vector4::zeros(),
+                rotor_saturated: false,
+                yaw_dropped: false,
+            },
+            wind: Vector3::zeros(),
         };
         let mut sample = self.path.sample(0.0);
         if let Some((reason, detail)) = self.check(&state, &m, &sample) {
@@ -152,7 +170,7 @@ impl Simulation {
                 let (reference, result) = self.controller.attitude_update(
                     &m,
                     &held.position.attitude,
-                    held.applied.saturation.torque,
+                    held.actuation.applied.saturation.torque,
                 );
                 held.reference = reference;
                 match result {
@@ -174,10 +192,11 @@ impl Simulation {
             // (zero-order hold) until the next one. Every position update is also an inner
             // update (Δt is a multiple of h_att), so a new U1 is applied at once.
             if attitude_update || failure.is_some() {
-                held.applied = self
-                    .actuator
-                    .apply(&trig, held.position.thrust, &held.torque);
+                held.actuation = self
+                    .plant
+                    .actuate(&trig, held.position.thrust, &held.torque);
             }
+            held.wind = self.wind.sample(k, t);
             rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
             if failure.is_some() || !finite {
                 let detail = failure.unwrap_or_else(|| {
@@ -196,10 +215,12 @@ impl Simulation {
             }
 
             let wrench = self.disturbances.wrench(k, t);
-            state = self.plant.step(&state, &held.applied, &wrench, h);
+            state = self
+                .plant
+                .step(&state, &held.actuation, &held.wind, &wrench, h);
             let t_next = timing.time(k + 1);
             sample = self.path.sample(t_next);
-            (m, trig) = state.measure_with_trig();
+            (m, trig) = state.body.measure_with_trig();
             if let Some((reason, detail)) = self.check(&state, &m, &sample) {
                 held.reference = self.controller.filter_state();
                 rows.push(row(k + 1, t_next, &state, m.eta, &sample, &held, false));
@@ -227,13 +248,17 @@ impl Simulation {
             termination,
             control_times,
             timing: self.timing,
+            allocation: match &self.plant {
+                PlantModel::Ideal { .. } => None,
+                PlantModel::Rotors(r) => Some(r.allocator.mode()),
+            },
         }
     }
 
     /// (S11): finite, |φ|, |θ| < π/2 − 0.05, ‖p − p_ref‖ ≤ the limit.
     fn check(
         &self,
-        state: &PlantState,
+        state: &VehicleState,
         m: &Measurement,
         sample: &PathSample,
     ) -> Option<(DivergenceReason, String)> {
@@ -257,7 +282,7 @@ impl Simulation {
             }
         }
         // ‖d‖ scaled by its largest entry, so that a 1e200 m error does not overflow to ∞.
-        let d = state.position - sample.position;
+        let d = state.body.position - sample.position;
         let scale = d.amax();
         let error = if scale > 0.0 && scale.is_finite() {
             scale * (d / scale).norm()
@@ -285,7 +310,7 @@ fn diverged(reason: DivergenceReason, t: f64, detail: String) -> Termination {
 fn row(
     k: u64,
     t: f64,
-    state: &PlantState,
+    state: &VehicleState,
     eta: Vector3<f64>,
     sample: &PathSample,
     held: &Held,
@@ -296,24 +321,33 @@ fn row(
     eta_ref[2] = wrap_angle(eta_ref[2]);
     let mut eta_cmd = held.position.attitude;
     eta_cmd[2] = wrap_angle(eta_cmd[2]);
+    let body: &PlantState = &state.body;
+    let a = &held.actuation;
     TraceRow {
         step: k,
         t,
-        position: state.position,
-        velocity: state.velocity,
+        position: body.position,
+        velocity: body.velocity,
         eta,
-        body_rate: state.body_rate,
+        body_rate: body.body_rate,
         position_ref: sample.position,
         velocity_ref: sample.velocity,
         eta_ref,
         thrust_cmd: held.position.thrust,
         torque_cmd: held.torque,
-        thrust: held.applied.thrust,
-        torque_body: held.applied.torque_body,
+        thrust: a.applied.thrust,
+        torque_body: a.applied.torque_body,
         eta_cmd,
-        actuator_saturated: held.applied.saturation.any(),
+        actuator_saturated: a.applied.saturation.any(),
         position_update,
         thrust_limited: position_update && held.position.thrust_limited,
         tilt_limited: position_update && held.position.tilt_limited,
+        rotors: RotorRow {
+            speeds: state.rotor_speeds,
+            speed_commands: a.rotor_speed_commands,
+            wind: held.wind,
+            saturated: a.rotor_saturated,
+            yaw_dropped: a.yaw_dropped,
+        },
     }
 }

@@ -163,10 +163,12 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         .chain(sets.iter().map(|s| format!("--set {s}")))
         .collect::<Vec<_>>()
         .join(" ");
+    let rotors = report::rotors::run(&dir, sets).map_err(failure)?;
     let results = report::Results {
         runs: &finished,
         figures: &captions,
         command,
+        rotors: Some(&rotors),
     };
     report::write(&dir, &results).map_err(failure)?;
     tick("report".into());

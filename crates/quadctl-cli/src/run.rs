@@ -39,15 +39,21 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
     output::write_run(&dir, s, &run, &m, &times).map_err(output_failure)?;
     if plot {
         let label = s.controller.kind.name();
-        let figures = plot::run_figures(
-            &plot::FigureNames::plain(""),
-            &format!("{} ({label})", s.name),
-            &[plot::RunView {
-                label,
-                rows: &run.trace.rows,
-            }],
-            &plot::gust_onsets(s),
-        );
+        let title = format!("{} ({label})", s.name);
+        let views = [plot::RunView {
+            label,
+            rows: &run.trace.rows,
+        }];
+        let onsets = plot::gust_onsets(s);
+        let mut figures =
+            plot::run_figures(&plot::FigureNames::plain(""), &title, &views, &onsets);
+        figures.extend(plot::rotor_figures(
+            "rotor-speeds",
+            "wind",
+            &title,
+            &views,
+            &onsets,
+        ));
         for f in &figures {
             plot::render::write(f, &dir).map_err(output_failure)?;
         }

@@ -348,6 +348,73 @@ pub fn run_figures(
     ]
 }
 
+/// A run's rows carry the rotor plant's columns (some rotor spins or some wind blows).
+pub fn has_rotors(rows: &[TraceRow]) -> bool {
+    rows.iter().any(|r| {
+        r.rotors.speeds.iter().any(|w| *w != 0.0) || r.rotors.wind.iter().any(|w| *w != 0.0)
+    })
+}
+
+/// The rotor plant's two figures of `runs` (docs/vehicle.md §7): rotor speeds Ω_i with their
+/// commands (one panel per rotor), and the wind w (one panel per axis). Empty when no run has
+/// rotor columns; `speeds` and `wind` are the file stems.
+pub fn rotor_figures(
+    speeds: &str,
+    wind: &str,
+    title: &str,
+    runs: &[RunView],
+    markers: &[f64],
+) -> Vec<Plot> {
+    if !runs.iter().any(|r| has_rotors(r.rows)) {
+        return Vec::new();
+    }
+    let color = |i: usize| PALETTE[i % PALETTE.len()];
+    let lines = |name: &str, what: &str, panels: Vec<Panel>| {
+        Plot::Lines(Figure {
+            name: name.to_string(),
+            title: format!("{title}: {what}"),
+            x_label: "t [s]".into(),
+            panels,
+            markers: markers.to_vec(),
+        })
+    };
+    let speed_panels = (0..4)
+        .map(|k| {
+            let mut s = Vec::new();
+            for (i, run) in runs.iter().enumerate() {
+                s.push(series(run.label, color(i), false, run.rows, |r| {
+                    r.rotors.speeds[k]
+                }));
+                s.push(series(
+                    format!("{} (command)", run.label),
+                    color(i),
+                    true,
+                    run.rows,
+                    |r| r.rotors.speed_commands[k],
+                ));
+            }
+            Panel {
+                y_label: format!("Ω{} [rad/s]", k + 1),
+                series: s,
+            }
+        })
+        .collect();
+    let wind_panels = (0..3)
+        .map(|a| Panel {
+            y_label: format!("w{} [m/s]", AXES[a]),
+            series: runs
+                .iter()
+                .enumerate()
+                .map(|(i, run)| series(run.label, color(i), false, run.rows, |r| r.rotors.wind[a]))
+                .collect(),
+        })
+        .collect();
+    vec![
+        lines(speeds, "rotor speeds Ω and commands", speed_panels),
+        lines(wind, "wind (mean, gusts, turbulence)", wind_panels),
+    ]
+}
+
 /// [`decimate`] for 3-D points: every n-th point (a path has no spikes to keep), the last kept.
 fn decimate3(points: impl Iterator<Item = nalgebra::Vector3<f64>>) -> Vec<(f64, f64, f64)> {
     let all: Vec<(f64, f64, f64)> = points

@@ -216,6 +216,9 @@ impl Results<'_> {
              times of one update on this machine (they are the only non-deterministic output, kept in each run's `timing.json`)."
                 .into(),
         ));
+        if let Some(r) = self.rotors {
+            r.push(&mut d);
+        }
 
         d.push(Block::Heading(1, "Figures".into()));
         for (stem, caption) in self.figures {

@@ -12,6 +12,7 @@ pub mod claims;
 pub mod doc;
 pub mod document;
 pub mod format;
+pub mod rotors;
 pub mod summary;
 pub mod tables;
 
@@ -27,6 +28,8 @@ pub struct Results<'a> {
     pub figures: &'a [(String, String)],
     /// The command line that produced them.
     pub command: String,
+    /// The section on the rotor-level vehicle, if it was run.
+    pub rotors: Option<&'a rotors::RotorSection>,
 }
 
 impl Results<'_> {

@@ -119,7 +119,7 @@ pub fn configure(base: &Scenario, run: &GridRun) -> Scenario {
     s.plant.mass_scale = run.vehicle_scale;
     s.plant.inertia_scale = run.vehicle_scale;
     s.controller.integral_action = run.integral_action;
-    s.controller.kind = run.controller;
+    s.controller.set_kind(run.controller);
     s
 }
 
@@ -163,7 +163,7 @@ mod tests {
         let s = configure(&base, &run);
         assert_eq!((s.plant.mass_scale, s.plant.inertia_scale), (1.3, 1.3));
         assert!(!s.controller.integral_action);
-        assert_eq!(s.controller.kind, ControllerKind::MpcHinf);
+        assert_eq!(s.controller.kind(), ControllerKind::MpcHinf);
         // Put the four keys back: the rest is the base, untouched.
         let mut back = s.clone();
         back.plant.mass_scale = base.plant.mass_scale;

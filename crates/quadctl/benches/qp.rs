@@ -14,6 +14,7 @@
 
 use divan::{black_box, Bencher};
 use quadctl::control::esspc::{ConstraintSettings, Constraints};
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionCommand, PositionController,
 };
@@ -70,19 +71,23 @@ fn samples() -> &'static [Recorded; 2] {
         };
         let esspc = Esspc::new(
             &vehicle,
-            &c.esspc,
+            c.esspc().expect("an mpc-hinf controller"),
             &c.limits().unwrap(),
             s.timing.position_step_s,
-            c.integral_action,
-            c.anti_windup,
+            IntegralAction::new(c.integral_action, c.anti_windup),
         )
         .unwrap()
         .with_constraints(&settings)
         .unwrap();
         let out = Arc::new(Mutex::new([Vec::new(), Vec::new()]));
         let h_att = s.timing.attitude_step_s;
-        let attitude =
-            HinfAttitude::new(&vehicle, &c.hinf, h_att, c.integral_action, c.anti_windup).unwrap();
+        let attitude = HinfAttitude::new(
+            &vehicle,
+            c.hinf().expect("an mpc-hinf controller"),
+            h_att,
+            IntegralAction::new(c.integral_action, c.anti_windup),
+        )
+        .unwrap();
         let filter = AttitudeFilter::new(c.filter.kind(), h_att).unwrap();
         let mut sim = s.build().unwrap();
         let recorder = Recorder {
@@ -90,7 +95,7 @@ fn samples() -> &'static [Recorded; 2] {
             warm: [Vec::new(), Vec::new()],
             out: Arc::clone(&out),
         };
-        sim.controller = Cascade::new(Box::new(recorder), filter, Box::new(attitude));
+        sim.controller = Box::new(Cascade::new(Box::new(recorder), filter, Box::new(attitude)));
         sim.run();
         let all = std::mem::take(&mut *out.lock().unwrap());
         all.map(|loop_samples| {

@@ -12,7 +12,7 @@ pub fn gust_onsets(s: &Scenario) -> Vec<f64> {
     let mut t: Vec<f64> = s
         .disturbance
         .iter()
-        .map(|d| d.start_s.unwrap_or(0.0))
+        .map(|d| d.start_s)
         .filter(|&t| t > 0.0 && t <= s.duration_s)
         .collect();
     t.sort_by(f64::total_cmp);

@@ -63,6 +63,7 @@ impl Results<'_> {
         if let Some(f) = self.runs.first() {
             let s = &f.scenario;
             let c = &s.controller;
+            let esspc = c.esspc().cloned().unwrap_or_default();
             let p = &s.plant;
             let a = p.actuator().unwrap_or_default();
             d.push(Block::Heading(
@@ -84,22 +85,22 @@ impl Results<'_> {
                 ),
                 format!(
                     "Attitude references: a third-order reference filter, ωf = {} rad/s, gives φr, θr, ψr and their derivatives; attitude errors are measured against it.",
-                    num(c.filter.omega_rad_s)
+                    c.filter.omega_rad_s().map_or("none".to_string(), num)
                 ),
                 format!(
                     "E-SSPC terminal weight `{}`; reference thrust `{}`; horizons N2z = Nuz = {} / {}, N2xy = Nuxy = {} / {}.",
-                    match c.esspc.terminal {
+                    match esspc.terminal {
                         Terminal::Dare => "dare",
                         Terminal::None => "none",
                     },
-                    match c.esspc.reference_thrust {
+                    match esspc.reference_thrust {
                         ReferenceThrust::Paper => "paper",
                         ReferenceThrust::Exact => "exact",
                     },
-                    c.esspc.height.horizon,
-                    c.esspc.height.control_horizon,
-                    c.esspc.xy.horizon,
-                    c.esspc.xy.control_horizon
+                    esspc.height.horizon,
+                    esspc.height.control_horizon,
+                    esspc.xy.horizon,
+                    esspc.xy.control_horizon
                 ),
                 "Coriolis matrix: the Christoffel factorisation (the printed one is a different factorisation of the same vector).".into(),
                 format!(

@@ -78,7 +78,7 @@ impl Case {
         s.plant.mass_scale = self.scale;
         s.plant.inertia_scale = self.scale;
         s.controller.integral_action = true;
-        s.controller.kind = self.controller;
+        s.controller.set_kind(self.controller);
         if self.moderate {
             s.wind.turbulence.w20_m_s = W20_MODERATE;
         }

@@ -546,7 +546,7 @@ pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
 /// file (or `--set`) gives no value: `controller.thrust_max_n`, and `controller.hinf.wu` when
 /// the controller is `mpc-hinf` (the default kind). A document without a preset, or whose
 /// preset is not a known word, is left alone (deserialisation then reports the word).
-#[cfg(feature = "serde")]
+#[cfg(feature = "toml")]
 pub fn apply_preset_tuning(doc: &mut toml::Table) {
     let Some(preset) = doc
         .get("vehicle")
@@ -651,7 +651,7 @@ mod tests {
         );
     }
 
-    #[cfg(feature = "serde")]
+    #[cfg(feature = "toml")]
     #[test]
     fn keys_of_the_other_plant_kind_are_refused() {
         let parse = |text: &str| toml::from_str::<PlantConfig>(text);
@@ -675,7 +675,7 @@ mod tests {
         );
     }
 
-    #[cfg(feature = "serde")]
+    #[cfg(feature = "toml")]
     #[test]
     fn a_preset_tuning_fills_only_missing_controller_keys() {
         let mut doc: toml::Table = "[vehicle]\npreset = \"crazyflie\"\n[controller.hinf]\nw1 = 0.2"

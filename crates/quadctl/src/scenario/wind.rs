@@ -2,7 +2,7 @@
 //! rotor plant flies in. The ideal plant does not feel the wind (S7); on it the tables are
 //! validated and otherwise ignored.
 
-use super::disturbance::{DisturbanceConfig, DisturbanceKind};
+use super::disturbance::{DisturbanceConfig, ProfileConfig};
 use crate::error::{check, ConfigError};
 use crate::model::Channel;
 use crate::wind::dryden::{DEFAULT_ALTITUDE, DEFAULT_MIN_AIRSPEED, W20_LIGHT};
@@ -50,82 +50,44 @@ impl Default for TurbulenceConfig {
     }
 }
 
-/// One `[[wind.gust]]` table: the keys of a `[[disturbance]]` (S10) with `axis` in place of
-/// `channel`, values in m/s.
+/// One `[[wind.gust]]` table: the keys of a `[[disturbance]]` (S10) on a wind channel `x`,
+/// `y` or `z` (inertial), values in m/s.
 #[derive(Debug, Clone, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
+#[cfg_attr(
+    feature = "serde",
+    serde(try_from = "crate::scenario::raw::DisturbanceRaw<WindAxis>")
+)]
 pub struct WindGustConfig {
     /// `x`, `y` or `z` (inertial).
-    pub axis: WindAxis,
-    /// Its time profile.
-    pub kind: DisturbanceKind,
-    /// step, pulse: the value [m/s].
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub value: Option<f64>,
+    pub channel: WindAxis,
     /// Onset [s] (default 0).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub start_s: Option<f64>,
-    /// pulse (required), sine (optional): end [s], > start_s.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub end_s: Option<f64>,
-    /// sine: amplitude [m/s].
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub amplitude: Option<f64>,
-    /// sine: frequency [Hz], ≥ 0.
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub frequency_hz: Option<f64>,
-    /// sine: phase [rad] (default 0).
-    #[cfg_attr(
-        feature = "serde",
-        serde(default, skip_serializing_if = "Option::is_none")
-    )]
-    pub phase_rad: Option<f64>,
+    pub start_s: f64,
+    /// Its time profile (`kind` and its keys), values in m/s.
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub profile: ProfileConfig,
 }
 
 impl WindGustConfig {
-    /// The same profile as a disturbance table, whose rules it follows.
-    fn as_disturbance(&self) -> DisturbanceConfig {
-        DisturbanceConfig {
-            channel: Channel::ForceX,
-            kind: self.kind,
-            value: self.value,
-            start_s: self.start_s,
-            end_s: self.end_s,
-            amplitude: self.amplitude,
-            frequency_hz: self.frequency_hz,
-            phase_rad: self.phase_rad,
-        }
-    }
-
-    /// Validates the table (it is `wind.gust[index]`) against the plant step `h` [s].
+    /// Validates the table (it is `wind.gust[index]`) against the plant step `h` [s], by the
+    /// rules of a disturbance (S10).
     ///
     /// # Errors
-    /// The first value that breaks a rule of (S10), with its key (`wind.gust[1].end_s`).
+    /// The first value that breaks a rule, with its key (`wind.gust[1].end_s`).
     pub fn build(&self, index: usize, h: f64) -> Result<WindGust, ConfigError> {
-        let d = self.as_disturbance().build(0, h).map_err(|mut e| {
+        let as_disturbance = DisturbanceConfig {
+            channel: Channel::ForceX,
+            start_s: self.start_s,
+            profile: self.profile,
+        };
+        let d = as_disturbance.build(0, h).map_err(|mut e| {
             e.key = e
                 .key
                 .replacen("disturbance[0]", &format!("wind.gust[{index}]"), 1);
             e
         })?;
         Ok(WindGust {
-            axis: self.axis,
+            axis: self.channel,
             profile: d.profile,
         })
     }
@@ -174,17 +136,6 @@ impl WindConfig {
             turbulence: (t.model == TurbulenceModel::Dryden).then_some(params),
         })
     }
-
-    /// The same table with its gusts' defaults written out.
-    pub fn resolved(&self) -> Self {
-        let mut r = self.clone();
-        for g in r.gust.iter_mut() {
-            let d = g.as_disturbance().resolved();
-            g.start_s = d.start_s;
-            g.phase_rad = d.phase_rad;
-        }
-        r
-    }
 }
 
 #[cfg(test)]
@@ -197,14 +148,12 @@ mod tests {
         let mut w = WindConfig {
             mean_m_s: [2.0, 0.0, 0.0],
             gust: vec![WindGustConfig {
-                axis: WindAxis::Y,
-                kind: DisturbanceKind::Pulse,
-                value: Some(1.0),
-                start_s: Some(1.0),
-                end_s: Some(2.0),
-                amplitude: None,
-                frequency_hz: None,
-                phase_rad: None,
+                channel: WindAxis::Y,
+                start_s: 1.0,
+                profile: ProfileConfig::Pulse {
+                    value: 1.0,
+                    end_s: 2.0,
+                },
             }],
             ..WindConfig::default()
         };
@@ -218,10 +167,13 @@ mod tests {
             }
         );
         assert!(s.turbulence.is_none());
-        w.gust[0].end_s = Some(0.5);
+        w.gust[0].profile = ProfileConfig::Pulse {
+            value: 1.0,
+            end_s: 0.5,
+        };
         assert_eq!(w.spec(0.01).unwrap_err().key, "wind.gust[0].end_s");
-        w.gust[0].end_s = None;
-        assert_eq!(w.spec(0.01).unwrap_err().key, "wind.gust[0].end_s");
+        w.gust[0].profile = ProfileConfig::Step { value: f64::NAN };
+        assert_eq!(w.spec(0.01).unwrap_err().key, "wind.gust[0].value");
     }
 
     #[test]

@@ -4,9 +4,9 @@
 //! 2. if k is a multiple of Δt/h: the position controller, with the path at t_k → U1, ηc;
 //! 3. if k is a multiple of h_att/h: the attitude controller with the filter's state at t_k,
 //!    then the filter advances (S20) → τηa;
-//! 4. a non-finite command (or a controller error) stops the run `non_finite` at t_k; otherwise
-//!    the actuator (S9) maps and clamps it — on the rotor plant the allocation (S27) turns it
-//!    into rotor-speed commands —, held until the next update;
+//! 4. a controller error stops the run `controller_error` at t_k, a non-finite command
+//!    `non_finite`; otherwise the actuator (S9) maps and clamps it — on the rotor plant the
+//!    allocation (S27) turns it into rotor-speed commands —, held until the next update;
 //! 5. RK4 from t_k to t_k+1 with the disturbances and the wind (S28) held at their value at t_k;
 //!    q renormalised;
 //! 6. the validity check (S11) on the new state; on failure the run stops at t_k+1.
@@ -17,7 +17,8 @@
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
 use super::trace::{RotorRow, Trace, TraceRow};
-use crate::control::{AttitudeReference, Cascade, PositionCommand};
+use crate::control::{AttitudeReference, Controller, PositionCommand};
+use crate::error::ControlError;
 use crate::model::allocation::AllocationMode;
 use crate::model::kinematics::wrap_angle;
 use crate::model::{
@@ -47,8 +48,8 @@ pub struct Simulation {
     pub wind: WindField,
     /// The reference path.
     pub path: Box<dyn Path>,
-    /// The controllers.
-    pub controller: Cascade,
+    /// The controller (any [`Controller`]; the scenario builds a [`crate::control::Cascade`]).
+    pub controller: Box<dyn Controller>,
     /// The initial plant state (on the rotor plant with its rotor speeds, see
     /// [`PlantModel::initial_state`]; a [`PlantState`] converts with zero rotor speeds).
     pub initial: VehicleState,
@@ -129,7 +130,7 @@ impl Simulation {
                 tilt_limited: false,
             },
             torque: Vector3::zeros(),
-            reference: self.controller.filter_state(),
+            reference: self.controller.attitude_reference(),
             actuation: Actuation {
                 applied: AppliedInput::zero(),
                 rotor_speed_commands: Vector4::zeros(),
@@ -147,7 +148,7 @@ impl Simulation {
         for k in 0..n {
             let t = timing.time(k);
             let position_update = k % timing.position_every == 0;
-            let mut failure = None;
+            let mut failure: Option<ControlError> = None;
             if position_update {
                 let start = self.measure_control_time.then(Instant::now);
                 match self.controller.position_update(&m, &sample) {
@@ -155,7 +156,7 @@ impl Simulation {
                     Err(e) => {
                         held.position.thrust = f64::NAN;
                         held.position.attitude = Vector3::repeat(f64::NAN);
-                        failure = Some(e.to_string());
+                        failure = Some(e);
                     }
                 }
                 if let Some(s) = start {
@@ -177,7 +178,7 @@ impl Simulation {
                     Ok(tau) => held.torque = tau,
                     Err(e) => {
                         held.torque = Vector3::repeat(f64::NAN);
-                        failure = Some(e.to_string());
+                        failure = Some(e);
                     }
                 }
                 if let Some(s) = start {
@@ -198,15 +199,16 @@ impl Simulation {
             }
             held.wind = self.wind.sample(k, t);
             rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
-            if failure.is_some() || !finite {
-                let detail = failure.unwrap_or_else(|| {
-                    format!(
-                        "non-finite command (U1 = {}, ηc = {:?}, τηa = {:?})",
-                        held.position.thrust,
-                        held.position.attitude.as_slice(),
-                        held.torque.as_slice()
-                    )
-                });
+            if let Some(cause) = failure {
+                return self.finish(rows, times, Termination::ControllerError { t, cause });
+            }
+            if !finite {
+                let detail = format!(
+                    "non-finite command (U1 = {}, ηc = {:?}, τηa = {:?})",
+                    held.position.thrust,
+                    held.position.attitude.as_slice(),
+                    held.torque.as_slice()
+                );
                 return self.finish(
                     rows,
                     times,
@@ -222,14 +224,14 @@ impl Simulation {
             sample = self.path.sample(t_next);
             (m, trig) = state.body.measure_with_trig();
             if let Some((reason, detail)) = self.check(&state, &m, &sample) {
-                held.reference = self.controller.filter_state();
+                held.reference = self.controller.attitude_reference();
                 rows.push(row(k + 1, t_next, &state, m.eta, &sample, &held, false));
                 return self.finish(rows, times, diverged(reason, t_next, detail));
             }
         }
         // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
         // the commands held from step N − 1; no controller runs at T.
-        held.reference = self.controller.filter_state();
+        held.reference = self.controller.attitude_reference();
         rows.push(row(n, timing.time(n), &state, m.eta, &sample, &held, false));
         self.finish(rows, times, Termination::Completed)
     }

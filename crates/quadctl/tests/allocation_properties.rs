@@ -84,10 +84,23 @@ proptest! {
         fr in fractions(), u1 in -10.0..40.0f64, tz in -2.0..2.0f64,
     ) {
         for a in allocators(AllocationMode::Prioritized) {
-            // Roll and pitch of an in-range f are feasible on their own (with that f's
-            // collective); ask for them with any thrust and any yaw.
+            // The roll and pitch of an in-range f, asked for with any thrust and any yaw. They
+            // are feasible on their own when some collective c puts c a₀ + A⁻¹ [0, τx, τy, 0]
+            // in range (on the symmetric layouts always; on the asymmetric one the yaw part of
+            // f can be what kept it in range, and then the property does not apply).
             let f = thrusts_in_range(&a, &fr);
             let u = a.matrix() * f;
+            let (lo, hi) = a.thrust_range();
+            let inv = a.inverse();
+            let rp = inv.column(1) * u[1] + inv.column(2) * u[2];
+            let (mut c_lo, mut c_hi) = (f64::NEG_INFINITY, f64::INFINITY);
+            for i in 0..4 {
+                c_lo = c_lo.max((lo - rp[i]) / inv[(i, 0)]);
+                c_hi = c_hi.min((hi - rp[i]) / inv[(i, 0)]);
+            }
+            if c_lo > c_hi {
+                continue;
+            }
             let out = a.allocate(u1, &Vector3::new(u[1], u[2], tz));
             prop_assert!((out.torque_body.x - u[1]).abs() < ROUND_TRIP, "{} vs {}", out.torque_body.x, u[1]);
             prop_assert!((out.torque_body.y - u[2]).abs() < ROUND_TRIP);

@@ -65,12 +65,20 @@ impl VehiclePreset {
         }
     }
 
+    /// Its rotor layout (`plus` for the paper's vehicle, `x` for RotorPy's).
+    pub fn layout(self) -> RotorLayout {
+        match self {
+            VehiclePreset::Paper => RotorLayout::Plus,
+            VehiclePreset::Hummingbird | VehiclePreset::Crazyflie => RotorLayout::X,
+        }
+    }
+
     /// The rotors: layout at the vehicle's arm length and the coefficients of the table.
     pub fn rotors(self) -> RotorParams {
         let arm = self.vehicle().arm_length;
-        let (layout, k_eta, k_m, speed_max, motor_tau, (k_d, k_z, k_h, drag)) = match self {
+        let layout = self.layout();
+        let (k_eta, k_m, speed_max, motor_tau, (k_d, k_z, k_h, drag)) = match self {
             VehiclePreset::Paper => (
-                RotorLayout::Plus,
                 2.2222e-6,
                 5.42e-8,
                 1500.0,
@@ -78,7 +86,6 @@ impl VehiclePreset {
                 HUMMINGBIRD_AERO,
             ),
             VehiclePreset::Hummingbird => (
-                RotorLayout::X,
                 5.57e-6,
                 1.36e-7,
                 1500.0,
@@ -86,7 +93,6 @@ impl VehiclePreset {
                 HUMMINGBIRD_AERO,
             ),
             VehiclePreset::Crazyflie => (
-                RotorLayout::X,
                 2.3e-8,
                 7.8e-10,
                 2500.0,

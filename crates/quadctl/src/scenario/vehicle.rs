@@ -164,13 +164,7 @@ impl VehicleConfig {
                 let named = match layout {
                     Some(l) => RotorGeometry::from_layout(l, arm)?,
                     // The preset's layout, at this vehicle's arm length.
-                    None => {
-                        let scale = arm / preset.geometry.positions()[0].norm();
-                        RotorGeometry::explicit(
-                            preset.geometry.positions().map(|p| p * scale),
-                            *preset.geometry.spins(),
-                        )?
-                    }
+                    None => RotorGeometry::from_layout(self.preset().layout(), arm)?,
                 };
                 if r.rotor_spin.is_some() {
                     RotorGeometry::explicit(*named.positions(), spins)?
@@ -222,10 +216,7 @@ impl VehicleConfig {
             if let Ok(rotors) = self.rotor_params() {
                 let k = &mut r;
                 if k.rotor_positions_m.is_none() && k.rotor_layout.is_none() {
-                    k.rotor_layout = Some(match self.preset() {
-                        VehiclePreset::Paper => RotorLayout::Plus,
-                        _ => RotorLayout::X,
-                    });
+                    k.rotor_layout = Some(self.preset().layout());
                 }
                 k.rotor_spin.get_or_insert(*rotors.geometry.spins());
                 k.k_eta_n_s2.get_or_insert(rotors.k_eta);

@@ -7,7 +7,7 @@ use crate::error::{check, ParamError};
 use nalgebra::Vector3;
 
 /// Whether a controller integrates its errors, and whether it freezes an integral while that
-/// channel is limited (anti-windup, control.md §2; the paper has none).
+/// channel is limited (anti-windup, docs/control.md §2; the paper has none).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum IntegralAction {
     /// No integral state (σ ≡ 0; the H∞ law then has ω3 = 0, backstepping λ = 0).

@@ -1,4 +1,4 @@
-//! Vehicle presets (vehicle.md §6): `paper`, `hummingbird`, `crazyflie` — the nominal vehicle
+//! Vehicle presets (docs/vehicle.md §6): `paper`, `hummingbird`, `crazyflie` — the nominal vehicle
 //! (mass, inertia, g) and its rotors (geometry and coefficients).
 //!
 //! | preset | mass kg | J diag kg·m² | layout, arm m | k_η | k_m | Ω rad/s | τ_m s | c_D; k_d, k_z, k_h |

@@ -1,4 +1,4 @@
-//! Rotor geometry (vehicle.md §1): four rotors at body positions r_i from the centre of mass,
+//! Rotor geometry (docs/vehicle.md §1): four rotors at body positions r_i from the centre of mass,
 //! with spin signs s_i (s_i = +1: the rotor's drag torque on the body is +z).
 //!
 //! | layout | r_i | s |

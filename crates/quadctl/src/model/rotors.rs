@@ -1,4 +1,4 @@
-//! The rotor-level plant (vehicle.md §2–3): four first-order motors (S24), the rotor and frame
+//! The rotor-level plant (docs/vehicle.md §2–3): four first-order motors (S24), the rotor and frame
 //! aerodynamics (S25) and the rigid body of (S7) with the rotor wrench in place of (U1, τ_b)
 //! (S26). Rotor speeds are part of the RK4 state.
 //!

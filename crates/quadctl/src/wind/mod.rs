@@ -3,7 +3,7 @@
 //! The gusts use the `step`, `pulse` and `sine` profiles of the disturbances (S10)
 //! ([`crate::model::Profile`]) on the channels x, y, z [m/s]; the turbulence is Dryden's (S29,
 //! [`dryden`]). A [`WindField`] is sampled once per plant step, in order, and held over the step
-//! (simulation.md step 5); it allocates nothing when sampled.
+//! (docs/simulation.md step 5); it allocates nothing when sampled.
 
 pub mod dryden;
 

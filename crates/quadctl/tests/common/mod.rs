@@ -97,7 +97,7 @@ pub fn sample() -> PathSample {
     }
 }
 
-/// A vehicle that meets its limits (after the `saturation` scenario of constrained.md §4): mass
+/// A vehicle that meets its limits (after the `saturation` scenario of docs/constrained.md §4): mass
 /// +30 % (hover 9.44 N), thrust ≤ 13 N, tilt ≤ 0.35 rad, a 2 m / 1.5 m step at 2 s and back at
 /// 12 s, half gusts; `duration` seconds.
 pub fn saturating(duration: f64) -> Scenario {

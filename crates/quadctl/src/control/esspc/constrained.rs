@@ -133,7 +133,7 @@ impl ConstraintSettings {
     }
 }
 
-/// QP statistics of one loop since the last reset (constrained.md §3).
+/// QP statistics of one loop since the last reset (docs/constrained.md §3).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct QpLoopStats {
     /// QPs solved (one per outer sample).

@@ -45,8 +45,7 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
             rows: &run.trace.rows,
         }];
         let onsets = plot::gust_onsets(s);
-        let mut figures =
-            plot::run_figures(&plot::FigureNames::plain(""), &title, &views, &onsets);
+        let mut figures = plot::run_figures(&plot::FigureNames::plain(""), &title, &views, &onsets);
         figures.extend(plot::rotor_figures(
             "rotor-speeds",
             "wind",

@@ -276,3 +276,50 @@ fn unreadable_and_non_utf8_files_are_refused() {
     let o = quadctl(&["run"]);
     assert_eq!(o.status.code(), Some(2), "usage error");
 }
+
+#[test]
+fn bad_rotor_plant_and_wind_input_exits_2_naming_the_key() {
+    for (scenario, sets, want) in [
+        // Keys of the other plant kind.
+        ("circle", &["vehicle.k_eta_n_s2=1e-6"][..], "vehicle.k_eta_n_s2: is a rotor key, valid only with plant.kind = \"rotors\""),
+        ("circle", &["vehicle.allocation=prioritized"], "vehicle.allocation: is a rotor key"),
+        ("circle", &["plant.aero=false"], "plant: `aero` is not a key of a plant of kind \"ideal\""),
+        ("circle-rotors", &["plant.thrust_max_n=10.0"], "plant: `thrust_max_n` is not a key of a plant of kind \"rotors\""),
+        ("circle-rotors", &["plant.actuator=ideal"], "plant: `actuator` is not a key of a plant of kind \"rotors\""),
+        // Geometry.
+        ("circle-rotors", &["vehicle.rotor_positions_m=[[0.2, 0.0, 0.0], [0.2, 0.0, 0.0], [-0.2, 0.0, 0.0], [0.0, -0.2, 0.0]]"], "vehicle.rotor_positions_m: rotors 1 and 2 coincide"),
+        ("circle-rotors", &["vehicle.rotor_positions_m=[[0.1, 0.0, 0.0], [0.2, 0.0, 0.0], [-0.1, 0.0, 0.0], [-0.2, 0.0, 0.0]]"], "vehicle.rotor_positions_m: the allocation matrix A of these rotor positions and spins is singular"),
+        ("circle-rotors", &["vehicle.rotor_layout=x", "vehicle.rotor_positions_m=[[0.2, 0.0, 0.0], [0.0, 0.2, 0.0], [-0.2, 0.0, 0.0], [0.0, -0.2, 0.0]]"], "vehicle.rotor_layout: give either"),
+        ("circle-rotors", &["vehicle.rotor_spin=[1.0, -1.0, 0.5, -1.0]"], "vehicle.rotor_spin[2]"),
+        ("circle-rotors", &["vehicle.rotor_layout=h"], "vehicle.rotor_layout: unknown variant `h`"),
+        // Coefficients.
+        ("circle-rotors", &["vehicle.rotor_speed_min_rad_s=1500.0"], "vehicle.rotor_speed_min_rad_s: must be < vehicle.rotor_speed_max_rad_s"),
+        ("circle-rotors", &["vehicle.motor_tau_s=-0.005"], "vehicle.motor_tau_s: must be >= 0"),
+        ("circle-rotors", &["vehicle.k_d=nan"], "vehicle.k_d: must be a finite number"),
+        ("circle-rotors", &["vehicle.k_eta_n_s2=inf"], "vehicle.k_eta_n_s2: must be a finite number"),
+        ("circle-rotors", &["vehicle.drag_coefficients=[0.005, -0.005, 0.01]"], "vehicle.drag_coefficients[1]: must be >= 0"),
+        ("circle-rotors", &["plant.coefficient_scale=0.0"], "plant.coefficient_scale: must be > 0"),
+        ("circle-rotors", &["vehicle.preset=heli"], "vehicle.preset: unknown variant `heli`"),
+        // Wind.
+        ("circle-rotors", &["wind.turbulence.altitude_m=2.0"], "wind.turbulence.altitude_m"),
+        ("circle-rotors", &["wind.turbulence.altitude_m=301.0"], "wind.turbulence.altitude_m"),
+        ("circle-rotors", &["wind.turbulence.w20_m_s=-1.0"], "wind.turbulence.w20_m_s: must be >= 0"),
+        ("circle-rotors", &["wind.turbulence.model=von-karman"], "wind.turbulence.model: unknown variant"),
+        ("circle-rotors", &["wind.mean_m_s=[2.0, nan, 0.0]"], "wind.mean_m_s[1]: must be a finite number"),
+    ] {
+        let mut args = vec!["validate", scenario];
+        for s in sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = quadctl(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{sets:?}: {err}");
+        assert!(err.contains(want), "{sets:?}: want `{want}` in: {err}");
+    }
+    // The good ones pass.
+    for scenario in ["circle-rotors", "hover-gusty"] {
+        let o = quadctl(&["validate", scenario]);
+        assert_eq!(o.status.code(), Some(0), "{scenario}: {}", stderr(&o));
+    }
+}

@@ -299,7 +299,10 @@ mod tests {
         let want = (ex.iter().map(|e| e * e).sum::<f64>() / 6.0).sqrt();
         let got = rms_error(&trace(), Window::From(1.5), Signal::Position);
         assert!((got - want).abs() < 1e-15, "{got} vs {want}");
-        assert_eq!(rms_error(&trace(), Window::From(9.0), Signal::Position), 0.0);
+        assert_eq!(
+            rms_error(&trace(), Window::From(9.0), Signal::Position),
+            0.0
+        );
     }
 
     /// Rows k = 0 … 8, h = 0.5 s (t = 0 … 4 s): x error 1, −0.5, 0.25, −0.125, 0.02, 0.01,

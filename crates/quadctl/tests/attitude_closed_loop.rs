@@ -10,12 +10,12 @@ use quadctl::control::{
     PositionController,
 };
 use quadctl::model::{
-    ActuatorLimits, PlantModel, Channel, Disturbance, Disturbances, Measurement, Plant, PlantParams,
-    PlantState, Profile, VehicleParams,
+    ActuatorLimits, Channel, Disturbance, Disturbances, Measurement, Plant, PlantModel,
+    PlantParams, PlantState, Profile, VehicleParams,
 };
 use quadctl::path::{Path, PathSample};
-use quadctl::wind::WindField;
 use quadctl::sim::{RunOutput, Simulation, Timing, ValidityLimits};
+use quadctl::wind::WindField;
 use quadctl::ControlError;
 
 /// The position loop replaced by a constant command (a test double).

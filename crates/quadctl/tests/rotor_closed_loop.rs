@@ -51,7 +51,11 @@ fn circle_rotors_completes_within_the_rms_bound_for_three_parameter_sets() {
         // The trace carries the rotor plant's columns: rotors spinning, wind blowing.
         let last = out.trace.rows.last().unwrap();
         assert!(last.rotors.speeds.iter().all(|w| *w > 100.0));
-        assert!(out.trace.rows.iter().any(|r| (r.rotors.wind.x - 2.0).abs() > 0.1));
+        assert!(out
+            .trace
+            .rows
+            .iter()
+            .any(|r| (r.rotors.wind.x - 2.0).abs() > 0.1));
         assert!(ideal_out.trace.rows.iter().all(|r| r.rotors.wind.x == 0.0));
     }
 }

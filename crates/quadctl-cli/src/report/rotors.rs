@@ -160,11 +160,10 @@ pub fn run(dir: &Path, sets: &[String]) -> anyhow::Result<RotorSection> {
         .into_iter()
         .map(|c| (c, c.scenario(&base)))
         .collect();
-    if let Some(e) = scenarios.iter().find_map(|(c, s)| {
-        s.build()
-            .err()
-            .map(|e| format!("{}: {e}", c.name()))
-    }) {
+    if let Some(e) = scenarios
+        .iter()
+        .find_map(|(c, s)| s.build().err().map(|e| format!("{}: {e}", c.name())))
+    {
         return Ok(RotorSection::NotRun(e));
     }
     let runs = scenarios
@@ -323,7 +322,12 @@ impl RotorSection {
             rows.push(vec![
                 r.case.controller.name().to_string(),
                 r.case.label(),
-                if r.case.moderate { "moderate (15.4)" } else { "light (7.7)" }.into(),
+                if r.case.moderate {
+                    "moderate (15.4)"
+                } else {
+                    "light (7.7)"
+                }
+                .into(),
                 r.output.termination.to_string(),
                 num(r.rms_m),
                 ideal.map_or("–".into(), |i| num(i.rms_m)),

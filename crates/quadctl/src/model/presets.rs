@@ -78,20 +78,8 @@ impl VehiclePreset {
         let arm = self.vehicle().arm_length;
         let layout = self.layout();
         let (k_eta, k_m, speed_max, motor_tau, (k_d, k_z, k_h, drag)) = match self {
-            VehiclePreset::Paper => (
-                2.2222e-6,
-                5.42e-8,
-                1500.0,
-                0.005,
-                HUMMINGBIRD_AERO,
-            ),
-            VehiclePreset::Hummingbird => (
-                5.57e-6,
-                1.36e-7,
-                1500.0,
-                0.005,
-                HUMMINGBIRD_AERO,
-            ),
+            VehiclePreset::Paper => (2.2222e-6, 5.42e-8, 1500.0, 0.005, HUMMINGBIRD_AERO),
+            VehiclePreset::Hummingbird => (5.57e-6, 1.36e-7, 1500.0, 0.005, HUMMINGBIRD_AERO),
             VehiclePreset::Crazyflie => (
                 2.3e-8,
                 7.8e-10,

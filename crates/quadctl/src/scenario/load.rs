@@ -300,7 +300,13 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
         let key = key_of(e.path());
         // The deserialiser's own message (the library's word enums and tagged tables word it);
         // toml's "in `…`" suffix is dropped, the path above is exact.
-        let rule = e.inner().message().trim_end().to_string();
+        let mut rule = e.inner().message().trim_end().to_string();
+        // A table read through its raw form (`[plant]`) reports an array as a short struct.
+        if rule.contains("expected struct") {
+            if let Some(found) = value_at(&document, &key).filter(|v| !v.is_table()) {
+                rule = format!("must be a table, got {}", found.type_str());
+            }
+        }
         if key.is_empty() {
             error(name, rule)
         } else {
@@ -339,6 +345,16 @@ impl Scenario {
             .map_err(|e| error(&name, format!("cannot write the scenario as TOML: {e}")))?;
         parse(&Source { name, text }, sets)
     }
+}
+
+/// The value of the document at the dotted key `key` (`plant`, `disturbance[0].value`).
+fn value_at<'a>(doc: &'a toml::Value, key: &str) -> Option<&'a toml::Value> {
+    parse_key_path(key)?
+        .iter()
+        .try_fold(doc, |v, seg| match seg {
+            Segment::Key(k) => v.get(k.as_str()),
+            Segment::Index(i) => v.get(*i),
+        })
 }
 
 /// `parent.child`, or `child` at the top.

@@ -22,12 +22,12 @@ pub mod tables;
 pub mod vehicle;
 pub mod wind;
 
+pub use crate::model::PlantKind;
 pub use disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 pub use tables::{
     ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
     SimulationConfig, TerminationConfig, TimingConfig,
 };
-pub use crate::model::PlantKind;
 pub use vehicle::{ActuatorKind, PlantConfig, PlantModelConfig, VehicleConfig};
 pub use wind::{TurbulenceConfig, TurbulenceModel, WindConfig, WindGustConfig};
 
@@ -37,9 +37,9 @@ use crate::control::{
 };
 use crate::error::{check, ConfigError, Rule};
 use crate::model::Disturbances;
-use crate::wind::WindField;
 use crate::path::PathConfig;
 use crate::sim::{Simulation, Timing};
+use crate::wind::WindField;
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq)]

@@ -23,11 +23,11 @@ use crate::control::backstepping::BacksteppingGains;
 use crate::control::{EsspcTuning, HinfTuning};
 use crate::error::word_list;
 use crate::model::Channel;
-use crate::scenario::wind::WindGustConfig;
-use crate::wind::WindAxis;
 use crate::path::{
     CircleConfig, PathConfig, PathKind, PieceConfig, PieceKind, PieceShape, PiecesConfig,
 };
+use crate::scenario::wind::WindGustConfig;
+use crate::wind::WindAxis;
 use serde::Deserialize;
 use std::fmt;
 

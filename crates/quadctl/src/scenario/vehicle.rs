@@ -100,8 +100,14 @@ impl VehicleConfig {
             ("rotor_spin", self.rotor_spin.is_some()),
             ("k_eta_n_s2", self.k_eta_n_s2.is_some()),
             ("k_m_n_m_s2", self.k_m_n_m_s2.is_some()),
-            ("rotor_speed_min_rad_s", self.rotor_speed_min_rad_s.is_some()),
-            ("rotor_speed_max_rad_s", self.rotor_speed_max_rad_s.is_some()),
+            (
+                "rotor_speed_min_rad_s",
+                self.rotor_speed_min_rad_s.is_some(),
+            ),
+            (
+                "rotor_speed_max_rad_s",
+                self.rotor_speed_max_rad_s.is_some(),
+            ),
             ("motor_tau_s", self.motor_tau_s.is_some()),
             ("rotor_inertia_kg_m2", self.rotor_inertia_kg_m2.is_some()),
             ("k_d", self.k_d.is_some()),
@@ -185,7 +191,10 @@ impl VehicleConfig {
             k_z: r.k_z.unwrap_or(preset.k_z),
             k_h: r.k_h.unwrap_or(preset.k_h),
             k_flap: r.k_flap.unwrap_or(preset.k_flap),
-            drag: r.drag_coefficients.map(Vector3::from).unwrap_or(preset.drag),
+            drag: r
+                .drag_coefficients
+                .map(Vector3::from)
+                .unwrap_or(preset.drag),
         };
         rotors.validate()?;
         Ok(rotors)
@@ -619,7 +628,11 @@ mod tests {
         assert_eq!(rotors.build(&v).unwrap_err().key, "vehicle.motor_tau_s");
         v.motor_tau_s = None;
         v.rotor_speed_min_rad_s = Some(1500.0);
-        assert!(rotors.build(&v).unwrap_err().key.starts_with("vehicle.rotor_speed"));
+        assert!(rotors
+            .build(&v)
+            .unwrap_err()
+            .key
+            .starts_with("vehicle.rotor_speed"));
         v.rotor_speed_min_rad_s = None;
         v.k_d = Some(f64::NAN);
         assert_eq!(rotors.build(&v).unwrap_err().key, "vehicle.k_d");

@@ -182,15 +182,9 @@ mod tests {
         w.turbulence.model = TurbulenceModel::Dryden;
         assert!(w.spec(0.001).unwrap().turbulence.is_some());
         w.turbulence.altitude_m = 301.0;
-        assert_eq!(
-            w.spec(0.001).unwrap_err().key,
-            "wind.turbulence.altitude_m"
-        );
+        assert_eq!(w.spec(0.001).unwrap_err().key, "wind.turbulence.altitude_m");
         w.turbulence.altitude_m = 2.9;
-        assert_eq!(
-            w.spec(0.001).unwrap_err().key,
-            "wind.turbulence.altitude_m"
-        );
+        assert_eq!(w.spec(0.001).unwrap_err().key, "wind.turbulence.altitude_m");
         w.turbulence.altitude_m = 10.0;
         w.turbulence.w20_m_s = -1.0;
         assert_eq!(w.spec(0.001).unwrap_err().key, "wind.turbulence.w20_m_s");

@@ -4,7 +4,10 @@
 //! - `ideal_plant_step`: one RK4 step of the ideal plant (S7), for comparison;
 //! - `rotor_plant_step`: one RK4 step of the rotor plant, aero on, motor lag, in wind;
 //! - `allocation_prioritized`: one (S27) allocation of an infeasible request;
-//! - `dryden_sample`: one wind sample with mean, turbulence and a gust.
+//! - `dryden_sample`: one wind sample with mean, turbulence and a gust;
+//! - `circle_40s_ideal` / `circle_40s_rotors_dryden`: a whole 40 s run of the built-in
+//!   `circle-rotors` (MPC + H∞) on the ideal plant and on the rotor plant with Dryden turbulence
+//!   (the bound: the rotor run ≤ 2× the ideal one).
 
 use divan::{black_box, Bencher};
 use nalgebra::{Vector3, Vector4};
@@ -88,4 +91,27 @@ fn dryden_sample(b: Bencher) {
         k += 1;
         black_box(wind.sample(k, k as f64 * 1e-3))
     });
+}
+
+/// The built-in `circle-rotors`, on its rotor plant or on the ideal plant.
+fn circle_rotors(rotors: bool) -> quadctl::scenario::Scenario {
+    let text = include_str!("../../../scenarios/circle-rotors.toml");
+    let mut s: quadctl::scenario::Scenario = toml::from_str(text).unwrap();
+    if !rotors {
+        s.plant.model = quadctl::scenario::PlantModelConfig::ideal();
+        s.vehicle = s.vehicle.without_rotor_keys();
+    }
+    s
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn circle_40s_ideal(b: Bencher) {
+    let mut sim = circle_rotors(false).build().unwrap();
+    b.bench_local(|| black_box(sim.run()));
+}
+
+#[divan::bench(sample_count = 10, sample_size = 1)]
+fn circle_40s_rotors_dryden(b: Bencher) {
+    let mut sim = circle_rotors(true).build().unwrap();
+    b.bench_local(|| black_box(sim.run()));
 }

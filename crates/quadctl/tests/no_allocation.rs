@@ -151,22 +151,26 @@ fn controller_steps_allocate_nothing() {
 
 #[test]
 fn the_simulation_loop_allocates_independently_of_its_length() {
-    let run = |duration: f64| {
-        let mut s = common::builtin("circle");
-        s.duration_s = duration;
-        let mut sim = s.build().unwrap();
-        allocations(|| sim.run()).0
-    };
-    let (short, long) = (run(1.0), run(4.0));
-    // The trace and the timing buffers are reserved once, before the loop.
-    assert_eq!(
-        short, long,
-        "allocations grew with the number of steps: {short} vs {long}"
-    );
-    assert!(
-        (1..=4).contains(&short),
-        "{short} allocations per run (the counter counts)"
-    );
+    // The ideal plant (`circle`) and the rotor plant with the allocation, Dryden turbulence and
+    // the wind sampled every step (`circle-rotors`).
+    for name in ["circle", "circle-rotors"] {
+        let run = |duration: f64| {
+            let mut s = common::builtin(name);
+            s.duration_s = duration;
+            let mut sim = s.build().unwrap();
+            allocations(|| sim.run()).0
+        };
+        let (short, long) = (run(1.0), run(4.0));
+        // The trace and the timing buffers are reserved once, before the loop.
+        assert_eq!(
+            short, long,
+            "{name}: allocations grew with the number of steps: {short} vs {long}"
+        );
+        assert!(
+            (1..=4).contains(&short),
+            "{name}: {short} allocations per run (the counter counts)"
+        );
+    }
 }
 
 #[test]

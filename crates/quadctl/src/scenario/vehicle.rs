@@ -615,8 +615,10 @@ mod tests {
 
     #[test]
     fn rotor_keys_on_an_ideal_plant_and_bad_rotors_are_refused() {
-        let mut v = VehicleConfig::default();
-        v.motor_tau_s = Some(0.01);
+        let mut v = VehicleConfig {
+            motor_tau_s: Some(0.01),
+            ..VehicleConfig::default()
+        };
         let e = PlantConfig::default().build(&v).unwrap_err();
         assert_eq!(e.key, "vehicle.motor_tau_s");
         let rotors = PlantConfig {

@@ -217,3 +217,85 @@ fn scenarios_and_show_list_and_print_the_built_ins() {
     assert!(String::from_utf8_lossy(&o.stdout).contains("[[path.piece]]"));
     assert_eq!(quadctl(&["show", "nope"]).status.code(), Some(2));
 }
+
+#[test]
+fn a_rotor_plant_run_adds_its_columns_metrics_and_figures_and_reruns_exactly() {
+    let out = temp_dir("rotors");
+    let args = |dir: &std::path::Path| {
+        quadctl(&[
+            "run",
+            "circle-rotors",
+            "--out",
+            dir.to_str().unwrap(),
+            "--set",
+            "duration_s=1.0",
+            "--plot",
+        ])
+    };
+    let o = args(&out);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, rows) = read_trace(&out);
+    let h = header.join(",");
+    assert!(h.starts_with(COLUMNS), "{h}");
+    assert!(
+        h.ends_with(
+            "omega_1_rad_s,omega_2_rad_s,omega_3_rad_s,omega_4_rad_s,\
+             omega_cmd_1_rad_s,omega_cmd_2_rad_s,omega_cmd_3_rad_s,omega_cmd_4_rad_s,\
+             wind_x_m_s,wind_y_m_s,wind_z_m_s"
+        ),
+        "{h}"
+    );
+    let col = |name: &str| header.iter().position(|c| c == name).unwrap();
+    // Rotors start at the hover speed √(m g / (4 k_η)) and the wind is the mean plus turbulence.
+    let hover = (0.74f64 * 9.81 / (4.0 * 2.2222e-6)).sqrt();
+    assert!((rows[0][col("omega_1_rad_s")] - hover).abs() < 1e-6);
+    let wind_x: Vec<f64> = rows[1..].iter().map(|r| r[col("wind_x_m_s")]).collect();
+    assert!(wind_x.iter().all(|w| (w - 2.0).abs() < 5.0) && wind_x.iter().any(|w| *w != 2.0));
+    let m = json(&out, "metrics.json");
+    let saturation = m["rotor_saturation_fraction"].as_f64().unwrap();
+    assert!((0.0..=1.0).contains(&saturation));
+    assert!(m["allocation_yaw_dropped_fraction"].is_number());
+    for f in ["rotor-speeds", "wind"] {
+        assert_png(&out.join(format!("{f}.png")));
+    }
+    // scenario.toml has every rotor key written out and repeats the run bit for bit.
+    let resolved = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    for key in [
+        "k_eta_n_s2",
+        "motor_tau_s",
+        "allocation = \"prioritized\"",
+        "kind = \"rotors\"",
+    ] {
+        assert!(resolved.contains(key), "{key} in {resolved}");
+    }
+    let again = temp_dir("rotors-again");
+    let o = quadctl(&[
+        "run",
+        out.join("scenario.toml").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(out.join("trace.csv")).unwrap(),
+        std::fs::read(again.join("trace.csv")).unwrap()
+    );
+    // The ideal plant writes none of the rotor columns or metrics.
+    let ideal = temp_dir("ideal-no-rotor-columns");
+    let o = quadctl(&[
+        "run",
+        "circle",
+        "--out",
+        ideal.to_str().unwrap(),
+        "--set",
+        "duration_s=0.5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (header, _) = read_trace(&ideal);
+    assert!(!header
+        .iter()
+        .any(|c| c.starts_with("omega") || c.starts_with("wind")));
+    assert!(json(&ideal, "metrics.json")
+        .get("rotor_saturation_fraction")
+        .is_none());
+}

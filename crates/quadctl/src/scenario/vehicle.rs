@@ -517,6 +517,10 @@ impl PlantConfig {
 pub struct PresetTuning {
     /// `controller.thrust_max_n` [N]: what the four rotors give at Ω_max (rounded down).
     pub thrust_max_n: f64,
+    /// `plant.cross_inertia_kg_m2` [kg·m²]: the paper's structural uncertainty
+    /// [2, 4, 3]·10⁻⁴ scaled by I_xx / 0.004 (the paper's values would make the Crazyflie's J_p
+    /// indefinite).
+    pub cross_inertia_kg_m2: [f64; 3],
     /// `controller.hinf.wu`: keeps the H∞ pole −1/(ωu² I_x) of (S22) at the paper's
     /// −1/(1.5² · 0.004) ≈ −111 rad/s, ωu = 1.5 √(0.004 / I_x), rounded.
     pub hinf_wu: f64,
@@ -524,27 +528,32 @@ pub struct PresetTuning {
 
 /// The tuning of `preset`: the paper's for `paper`, scaled for the others.
 pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
+    let ratio = preset.vehicle().inertia.x / VehiclePreset::Paper.vehicle().inertia.x;
+    let cross_inertia_kg_m2 = [2.0e-4 * ratio, 4.0e-4 * ratio, 3.0e-4 * ratio];
     match preset {
         VehiclePreset::Paper => PresetTuning {
             thrust_max_n: 20.0,
+            cross_inertia_kg_m2,
             hinf_wu: 1.5,
         },
         // 4 · 5.57e-6 · 1500² = 50.1 N; √(0.004 / 3.65e-3) · 1.5 = 1.57.
         VehiclePreset::Hummingbird => PresetTuning {
             thrust_max_n: 50.0,
+            cross_inertia_kg_m2,
             hinf_wu: 1.6,
         },
         // 4 · 2.3e-8 · 2500² = 0.575 N; √(0.004 / 1.43e-5) · 1.5 = 25.1.
         VehiclePreset::Crazyflie => PresetTuning {
             thrust_max_n: 0.575,
+            cross_inertia_kg_m2,
             hinf_wu: 25.0,
         },
     }
 }
 
-/// Writes the controller tuning of the file's `vehicle.preset` into the document wherever the
-/// file (or `--set`) gives no value: `controller.thrust_max_n`, and `controller.hinf.wu` when
-/// the controller is `mpc-hinf` (the default kind). A document without a preset, or whose
+/// Writes the tuning of the file's `vehicle.preset` into the document wherever the file (or
+/// `--set`) gives no value: `plant.cross_inertia_kg_m2`, `controller.thrust_max_n`, and
+/// `controller.hinf.wu` when the controller is `mpc-hinf` (the default kind). A document without a preset, or whose
 /// preset is not a known word, is left alone (deserialisation then reports the word).
 #[cfg(feature = "toml")]
 pub fn apply_preset_tuning(doc: &mut toml::Table) {
@@ -557,6 +566,21 @@ pub fn apply_preset_tuning(doc: &mut toml::Table) {
         return;
     };
     let tuning = preset_tuning(preset);
+    if let Some(plant) = doc
+        .entry("plant")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+        .as_table_mut()
+    {
+        plant.entry("cross_inertia_kg_m2").or_insert_with(|| {
+            toml::Value::Array(
+                tuning
+                    .cross_inertia_kg_m2
+                    .iter()
+                    .map(|v| toml::Value::Float(*v))
+                    .collect(),
+            )
+        });
+    }
     let Some(controller) = doc
         .entry("controller")
         .or_insert_with(|| toml::Value::Table(toml::Table::new()))
@@ -690,6 +714,8 @@ mod tests {
         apply_preset_tuning(&mut doc);
         assert_eq!(doc["controller"]["thrust_max_n"].as_float(), Some(0.575));
         assert_eq!(doc["controller"]["hinf"]["wu"].as_float(), Some(25.0));
+        let cross = doc["plant"]["cross_inertia_kg_m2"].as_array().unwrap();
+        assert!((cross[0].as_float().unwrap() - 2e-4 * 1.43e-5 / 0.004).abs() < 1e-15);
         let mut doc: toml::Table =
             "[vehicle]\npreset = \"crazyflie\"\n[controller]\nkind = \"backstepping\"\nthrust_max_n = 0.5"
                 .parse()

@@ -59,3 +59,37 @@ fn circle_rotors_completes_within_the_rms_bound_for_three_parameter_sets() {
         assert!(ideal_out.trace.rows.iter().all(|r| r.rotors.wind.x == 0.0));
     }
 }
+
+/// Each preset with its tuning (docs/vehicle.md §6) flies the paper's circle, without gusts, on
+/// its own rotors (default `clip` allocation, aero on, calm air): it completes, and the position
+/// error over the final 4 s is below 1 cm.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "three 40 s runs: run with --release")]
+fn presets_fly_the_circle_on_rotors_with_their_tuning() {
+    use quadctl::analysis::max_error;
+    use quadctl::scenario::load::{parse, Source};
+    for preset in ["paper", "hummingbird", "crazyflie"] {
+        let text = format!(
+            "name = \"{preset}-circle\"\nduration_s = 40.0\n[vehicle]\npreset = \"{preset}\"\n\
+             [plant]\nkind = \"rotors\"\n[initial]\nposition_m = [0.0, 0.5, 0.5]\n\
+             euler_rad = [0.0, 0.0, 0.5]\n[path]\nkind = \"circle\"\ncenter_m = [0.0, 0.0]\n\
+             radius_m = 0.5\nz_mean_m = 3.0\nz_amplitude_m = 2.0\nperiod_s = 40.0\n"
+        );
+        let s = parse(
+            &Source {
+                name: preset.into(),
+                text,
+            },
+            &[],
+        )
+        .unwrap();
+        let out = s.build().unwrap().run();
+        let last = max_error(&out.trace, Window::Last(4.0), Signal::Position);
+        println!(
+            "{preset}: {}, final 4 s max position error {last:.5} m",
+            out.termination
+        );
+        assert_eq!(out.termination, Termination::Completed, "{preset}");
+        assert!(last < 0.01, "{preset}: {last} m");
+    }
+}

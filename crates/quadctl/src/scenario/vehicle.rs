@@ -522,7 +522,8 @@ pub struct PresetTuning {
     /// indefinite).
     pub cross_inertia_kg_m2: [f64; 3],
     /// `controller.hinf.wu`: keeps the H∞ pole −1/(ωu² I_x) of (S22) at the paper's
-    /// −1/(1.5² · 0.004) ≈ −111 rad/s, ωu = 1.5 √(0.004 / I_x), rounded.
+    /// −1/(1.5² · 0.004) ≈ −111 rad/s, ωu = 1.5 √(0.004 / I_x), rounded — unless the motors
+    /// are slower than that (Crazyflie).
     pub hinf_wu: f64,
 }
 
@@ -542,11 +543,14 @@ pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
             cross_inertia_kg_m2,
             hinf_wu: 1.6,
         },
-        // 4 · 2.3e-8 · 2500² = 0.575 N; √(0.004 / 1.43e-5) · 1.5 = 25.1.
+        // 4 · 2.3e-8 · 2500² = 0.575 N. The pole rule would give ωu = 25, but the Crazyflie's
+        // motors are slow (τ_m = 72 ms, a pole at −14 rad/s): the attitude loop must stay below
+        // them, and ωu = 100 puts the H∞ pole at −1/(100² · 1.43e-5) ≈ −7 rad/s (with ωu ≤ 60
+        // the rotor plant tips over within 1.3 s of the circle's start).
         VehiclePreset::Crazyflie => PresetTuning {
             thrust_max_n: 0.575,
             cross_inertia_kg_m2,
-            hinf_wu: 25.0,
+            hinf_wu: 100.0,
         },
     }
 }
@@ -713,7 +717,7 @@ mod tests {
             .unwrap();
         apply_preset_tuning(&mut doc);
         assert_eq!(doc["controller"]["thrust_max_n"].as_float(), Some(0.575));
-        assert_eq!(doc["controller"]["hinf"]["wu"].as_float(), Some(25.0));
+        assert_eq!(doc["controller"]["hinf"]["wu"].as_float(), Some(100.0));
         let cross = doc["plant"]["cross_inertia_kg_m2"].as_array().unwrap();
         assert!((cross[0].as_float().unwrap() - 2e-4 * 1.43e-5 / 0.004).abs() < 1e-15);
         let mut doc: toml::Table =

@@ -9,11 +9,11 @@ use nalgebra::Vector3;
 /// One of the six disturbance channels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Channel {
-    /// Force along inertial x, Ax [N].
+    /// Force along inertial x, Ax \[N\].
     ForceX,
-    /// Force along inertial y, Ay [N].
+    /// Force along inertial y, Ay \[N\].
     ForceY,
-    /// Force along inertial z, Az [N].
+    /// Force along inertial z, Az \[N\].
     ForceZ,
     /// Torque about body x, Ap [N·m].
     TorqueX,
@@ -35,21 +35,38 @@ crate::error::word_enum!(Channel {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Profile {
     /// `value` from step `start` on, for ever (the paper's persistent gusts).
-    Step { value: f64, start: u64 },
+    Step {
+        /// The level, in the unit of the channel (N, N·m; m/s for a wind gust).
+        value: f64,
+        /// First plant step it acts on.
+        start: u64,
+    },
     /// `value` on steps [start, end).
-    Pulse { value: f64, start: u64, end: u64 },
+    Pulse {
+        /// The level, in the unit of the channel (N, N·m; m/s for a wind gust).
+        value: f64,
+        /// First plant step it acts on.
+        start: u64,
+        /// First plant step it no longer acts on (exclusive).
+        end: u64,
+    },
     /// amplitude · sin(2π f t + phase) with absolute t, on steps k ≥ start and k < end if given.
     Sine {
+        /// Peak value, in the unit of the channel (N, N·m; m/s for a wind gust).
         amplitude: f64,
+        /// Frequency f \[Hz\].
         frequency_hz: f64,
+        /// Phase at t = 0 \[rad\].
         phase_rad: f64,
+        /// First plant step it acts on.
         start: u64,
+        /// First plant step it no longer acts on (exclusive); `None`: for ever.
         end: Option<u64>,
     },
 }
 
 impl Profile {
-    /// The value at plant step `k`, time `t` = k h [s].
+    /// The value at plant step `k`, time `t` = k h \[s\].
     #[inline]
     pub fn value(&self, k: u64, t: f64) -> f64 {
         match *self {
@@ -96,7 +113,7 @@ pub struct Disturbance {
 /// Force [N, inertial] and torque [N·m, body] acting on the plant over one step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Wrench {
-    /// F_d in the inertial frame [N].
+    /// F_d in the inertial frame \[N\].
     pub force_w: Vector3<f64>,
     /// τ_d in the body frame [N·m].
     pub torque_b: Vector3<f64>,
@@ -114,7 +131,7 @@ impl Disturbances {
         Self { items }
     }
 
-    /// The total wrench at plant step `k`, t = k h [s].
+    /// The total wrench at plant step `k`, t = k h \[s\].
     #[inline]
     pub fn wrench(&self, k: u64, t: f64) -> Wrench {
         let mut w = Wrench::default();

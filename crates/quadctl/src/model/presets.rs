@@ -1,4 +1,4 @@
-//! Vehicle presets (docs/vehicle.md §6): `paper`, `hummingbird`, `crazyflie` — the nominal vehicle
+//! Vehicle presets (`docs/vehicle.md` §6): `paper`, `hummingbird`, `crazyflie` — the nominal vehicle
 //! (mass, inertia, g) and its rotors (geometry and coefficients).
 //!
 //! | preset | mass kg | J diag kg·m² | layout, arm m | k_η | k_m | Ω rad/s | τ_m s | c_D; k_d, k_z, k_h |
@@ -50,7 +50,7 @@ impl VehiclePreset {
         }
     }
 
-    /// The nominal vehicle: mass [kg], arm [m], g = 9.81 m/s², diagonal inertia [kg·m²].
+    /// The nominal vehicle: mass \[kg\], arm \[m\], g = 9.81 m/s², diagonal inertia [kg·m²].
     pub fn vehicle(self) -> VehicleParams {
         let (mass, arm_length, inertia) = match self {
             VehiclePreset::Paper => return VehicleParams::paper(),

@@ -49,6 +49,10 @@ pub struct InitialConfig {
 
 impl InitialConfig {
     /// The validated initial plant state (|φ|, |θ| < π/2).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at the `initial.*` key of a non-finite value, or at
+    /// `initial.euler_rad[0]` / `[1]` for a roll or pitch outside (−π/2, π/2).
     pub fn state(&self) -> Result<PlantState, ConfigError> {
         check::finite_all("initial.position_m", &self.position_m)?;
         check::finite_all("initial.velocity_m_s", &self.velocity_m_s)?;
@@ -90,6 +94,9 @@ impl Default for SimulationConfig {
 
 impl SimulationConfig {
     /// Checks `log_every` ≥ 1.
+    ///
+    /// # Errors
+    /// [`Rule::TooSmall`] at `simulation.log_every` when it is 0.
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.log_every == 0 {
             return Err(ConfigError::new(
@@ -120,6 +127,9 @@ impl Default for TerminationConfig {
 
 impl TerminationConfig {
     /// The validated limits of (S11).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `termination.max_position_error_m` when it is not finite and > 0.
     pub fn limits(&self) -> Result<ValidityLimits, ConfigError> {
         Ok(ValidityLimits {
             max_position_error: check::positive(

@@ -22,6 +22,11 @@ pub struct Timing {
 impl Timing {
     /// Validates the `[timing]` table and `duration_s`: h > 0, h_att a multiple of h, Δt a
     /// multiple of h_att, T > 0 a multiple of h.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at the `timing.*` key or `duration_s` of the first value that is not
+    /// finite and > 0, not on its grid ([`Rule::NotOnGrid`]), shorter than one plant step, or
+    /// too long for the step counter ([`Rule::TooManySteps`]).
     pub fn new(
         plant_step_s: f64,
         attitude_step_s: f64,
@@ -86,27 +91,27 @@ impl Timing {
         })
     }
 
-    /// Plant step h [s].
+    /// Plant step h \[s\].
     pub fn plant_step(&self) -> f64 {
         self.h
     }
 
-    /// Attitude step h_att [s].
+    /// Attitude step h_att \[s\].
     pub fn attitude_step(&self) -> f64 {
         self.attitude_every as f64 * self.plant_step()
     }
 
-    /// Position step Δt [s].
+    /// Position step Δt \[s\].
     pub fn position_step(&self) -> f64 {
         self.position_every as f64 * self.plant_step()
     }
 
-    /// Duration T [s].
+    /// Duration T \[s\].
     pub fn duration(&self) -> f64 {
         self.time(self.steps)
     }
 
-    /// t_k = (k as f64) · h [s], never a running float sum.
+    /// t_k = (k as f64) · h \[s\], never a running float sum.
     #[inline]
     pub fn time(&self, k: u64) -> f64 {
         k as f64 * self.plant_step()

@@ -119,7 +119,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         .zip(scenarios)
         .map(|(g, scenario)| {
             let output = run::simulate(&scenario)?;
-            let metrics = metrics::compute(&output.trace);
+            let metrics = metrics::compute_run(&output);
             let control_time = metrics::control_time(&output.control_times);
             output::write_run(
                 &dir.join("runs").join(&g.name),
@@ -168,11 +168,13 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
         .chain(sets.iter().map(|s| format!("--set {s}")))
         .collect::<Vec<_>>()
         .join(" ");
+    let rotors = report::rotors::run(&dir, sets).map_err(failure)?;
     let results = report::Results {
         runs: &finished,
         figures: &captions,
         command,
         constraints: Some(&constraints),
+        rotors: Some(&rotors),
     };
     report::write(&dir, &results).map_err(failure)?;
     tick("report".into());

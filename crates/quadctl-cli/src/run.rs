@@ -34,20 +34,25 @@ fn output_failure(e: anyhow::Error) -> Failure {
 pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(), Failure> {
     let dir = out.unwrap_or_else(|| default_out(s));
     let run = simulate(s)?;
-    let m = metrics::compute(&run.trace);
+    let m = metrics::compute_run(&run);
     let times = metrics::control_time(&run.control_times);
     output::write_run(&dir, s, &run, &m, &times).map_err(output_failure)?;
     if plot {
         let label = s.controller.kind().name();
-        let figures = plot::run_figures(
-            &plot::FigureNames::plain(""),
-            &format!("{} ({label})", s.name),
-            &[plot::RunView {
-                label,
-                rows: &run.trace.rows,
-            }],
-            &plot::gust_onsets(s),
-        );
+        let title = format!("{} ({label})", s.name);
+        let views = [plot::RunView {
+            label,
+            rows: &run.trace.rows,
+        }];
+        let onsets = plot::gust_onsets(s);
+        let mut figures = plot::run_figures(&plot::FigureNames::plain(""), &title, &views, &onsets);
+        figures.extend(plot::rotor_figures(
+            "rotor-speeds",
+            "wind",
+            &title,
+            &views,
+            &onsets,
+        ));
         for f in &figures {
             plot::render::write(f, &dir).map_err(output_failure)?;
         }

@@ -116,8 +116,9 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "svg"))
         .collect();
-    // The paper's 12 and the 3 of "Beyond the paper: constraints".
-    assert_eq!((pngs.len(), svgs.len()), (15, 15));
+    // The paper's 12, the 3 of "Beyond the paper: constraints" and the rotor-level section's 4
+    // (position error, rotor speeds, wind, position error in moderate turbulence).
+    assert_eq!((pngs.len(), svgs.len()), (19, 19));
     for p in &pngs {
         assert_png(p);
     }
@@ -156,6 +157,9 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "figures/saturation-position.png",
         "figures/saturation-thrust.png",
         "figures/saturation-tilt.png",
+        "Beyond the paper: a rotor-level vehicle",
+        "figures/rotors-speeds.png",
+        "Moderate turbulence (W20 = 15.4 m/s), mpc-hinf:",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
     }
@@ -177,6 +181,20 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         .filter(|l| l.starts_with("- E-SSPC, QP") && l.contains("the clamp with anti-windup"))
         .count();
     assert_eq!(verdicts, 2, "{md}");
+    // The section's runs are written like the grid's, the rotor plant's with its columns.
+    for name in [
+        "circle-rotors-scale-1.0-mpc-hinf",
+        "circle-rotors-ideal-scale-0.7-backstepping",
+        "circle-rotors-moderate-scale-1.0-backstepping",
+    ] {
+        let trace = std::fs::read_to_string(out.join("runs").join(name).join("trace.csv")).unwrap();
+        let header = trace.lines().next().unwrap();
+        assert_eq!(
+            header.contains("omega_1_rad_s"),
+            !name.contains("ideal"),
+            "{name}"
+        );
+    }
     // Documentation is cited inside the repository: every Markdown page the report names is a
     // page of the project's `docs/`, cited with an S-number where it is an equation.
     assert!(md.contains("`docs/control.md` (S23)"));
@@ -191,7 +209,11 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 15, "every figure inlined");
+    assert_eq!(
+        html.matches("<svg").count(),
+        19,
+        "every figure inlined (12 + 3 of the constraints section + 4 of the rotor section)"
+    );
     assert!(
         !html.contains("<img") && !html.contains("src=\"http"),
         "self-contained"

@@ -13,6 +13,7 @@ pub mod constraints;
 pub mod doc;
 pub mod document;
 pub mod format;
+pub mod rotors;
 pub mod summary;
 pub mod tables;
 
@@ -30,6 +31,8 @@ pub struct Results<'a> {
     pub command: String,
     /// The section "Beyond the paper: constraints" ([`constraints`]), if it was run.
     pub constraints: Option<&'a constraints::Section>,
+    /// The section on the rotor-level vehicle, if it was run.
+    pub rotors: Option<&'a rotors::RotorSection>,
 }
 
 impl Results<'_> {

@@ -12,6 +12,14 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "saturation",
         include_str!("../../../../scenarios/saturation.toml"),
     ),
+    (
+        "circle-rotors",
+        include_str!("../../../../scenarios/circle-rotors.toml"),
+    ),
+    (
+        "hover-gusty",
+        include_str!("../../../../scenarios/hover-gusty.toml"),
+    ),
 ];
 
 /// The text of the built-in scenario `name`.

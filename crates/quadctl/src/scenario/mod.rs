@@ -20,22 +20,27 @@ pub mod load;
 #[doc(hidden)]
 pub mod raw;
 pub mod tables;
+pub mod vehicle;
+pub mod wind;
 
+pub use crate::model::PlantKind;
 pub use disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 pub use tables::{
-    ActuatorKind, ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName,
-    InitialConfig, PlantConfig, PlantKind, SimulationConfig, TerminationConfig, TimingConfig,
-    VehicleConfig,
+    ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
+    SimulationConfig, TerminationConfig, TimingConfig,
 };
+pub use vehicle::{ActuatorKind, PlantConfig, PlantModelConfig, VehicleConfig};
+pub use wind::{TurbulenceConfig, TurbulenceModel, WindConfig, WindGustConfig};
 
 use crate::control::backstepping::{BacksteppingAttitude, BacksteppingPosition};
 use crate::control::{
     AttitudeController, AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionController,
 };
 use crate::error::{check, ConfigError, Rule};
-use crate::model::{Disturbances, Plant};
+use crate::model::Disturbances;
 use crate::path::PathConfig;
 use crate::sim::{Simulation, Timing};
+use crate::wind::WindField;
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq)]
@@ -75,14 +80,19 @@ pub struct Scenario {
     /// `[termination]`.
     #[cfg_attr(feature = "serde", serde(default))]
     pub termination: TerminationConfig,
+    /// `[wind]` (S28–S29; felt by the rotor plant only).
+    #[cfg_attr(feature = "serde", serde(default))]
+    pub wind: WindConfig,
 }
 
 impl Scenario {
     /// The scenario with every default written out (what `scenario.toml` records, so that
     /// running it repeats the run exactly). The tables hold every key of their kind with its
-    /// default already, so this is a copy.
+    /// default already; `[vehicle]` is filled in here.
     pub fn resolved(&self) -> Self {
-        self.clone()
+        let mut r = self.clone();
+        r.vehicle = self.vehicle.resolved(self.plant.kind());
+        r
     }
 
     /// The validated rates.
@@ -113,9 +123,14 @@ impl Scenario {
         let timing = self.timing()?;
         let h = timing.plant_step();
         let vehicle = self.vehicle.params()?;
-        let plant = Plant::new(self.plant.params(&vehicle)?);
-        let actuator = self.plant.actuator()?;
-        let initial = self.initial.state()?;
+        let plant = self.plant.build(&self.vehicle)?;
+        // The rotor plant starts with its rotors at the speed that carries the nominal weight.
+        let initial = plant.initial_state(self.initial.state()?, vehicle.hover_thrust());
+        let wind_spec = self.wind.spec(h)?;
+        let wind = match plant.kind() {
+            PlantKind::Rotors => WindField::new(&wind_spec, h)?,
+            PlantKind::Ideal => WindField::calm(),
+        };
         let path = self.path.build(h)?;
         // Extreme path parameters (a period of 1e-300 s) can overflow its derivatives: refuse a
         // path that is not finite at the start or the end rather than fly a NaN.
@@ -190,8 +205,8 @@ impl Scenario {
         Ok(Simulation {
             timing,
             plant,
-            actuator,
             disturbances,
+            wind,
             path,
             controller: Box::new(Cascade::new(position, filter, attitude)),
             initial,

@@ -26,6 +26,8 @@ use crate::model::Channel;
 use crate::path::{
     CircleConfig, PathConfig, PathKind, PieceConfig, PieceKind, PieceShape, PiecesConfig,
 };
+use crate::scenario::wind::WindGustConfig;
+use crate::wind::WindAxis;
 use serde::Deserialize;
 use std::fmt;
 
@@ -216,8 +218,8 @@ impl TryFrom<PieceRaw> for PieceConfig {
 /// `[[disturbance]]` as the union of its kinds' keys.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct DisturbanceRaw {
-    channel: Channel,
+pub struct DisturbanceRaw<C = Channel> {
+    channel: C,
     kind: DisturbanceKind,
     start_s: Option<f64>,
     value: Option<f64>,
@@ -231,6 +233,31 @@ impl TryFrom<DisturbanceRaw> for DisturbanceConfig {
     type Error = KindError;
 
     fn try_from(r: DisturbanceRaw) -> Result<Self, KindError> {
+        Ok(DisturbanceConfig {
+            profile: r.profile()?,
+            channel: r.channel,
+            start_s: r.start_s.unwrap_or(0.0),
+        })
+    }
+}
+
+/// A `[[wind.gust]]` table: a disturbance profile on a wind channel (S28).
+impl TryFrom<DisturbanceRaw<WindAxis>> for WindGustConfig {
+    type Error = KindError;
+
+    fn try_from(r: DisturbanceRaw<WindAxis>) -> Result<Self, KindError> {
+        Ok(WindGustConfig {
+            profile: r.profile()?,
+            channel: r.channel,
+            start_s: r.start_s.unwrap_or(0.0),
+        })
+    }
+}
+
+impl<C> DisturbanceRaw<C> {
+    /// The profile of the table's kind, refusing a key of another kind.
+    fn profile(&self) -> Result<ProfileConfig, KindError> {
+        let r = self;
         let present = [
             ("value", r.value.is_some()),
             ("end_s", r.end_s.is_some()),
@@ -278,11 +305,7 @@ impl TryFrom<DisturbanceRaw> for DisturbanceConfig {
                 }
             }
         };
-        Ok(DisturbanceConfig {
-            channel: r.channel,
-            start_s: r.start_s.unwrap_or(0.0),
-            profile,
-        })
+        Ok(profile)
     }
 }
 
@@ -446,7 +469,7 @@ mod tests {
     #[test]
     fn plant_kind_and_the_old_actuator_key_are_both_accepted() {
         let s = scenario("[plant]\nkind = \"ideal\"\nactuator = \"ideal\"\n").unwrap();
-        assert_eq!(s.plant.kind, crate::scenario::PlantKind::Ideal);
+        assert_eq!(s.plant.kind(), crate::scenario::PlantKind::Ideal);
         let e = scenario("[plant]\nkind = \"rotor\"\n").unwrap_err();
         assert!(e.message().contains("unknown variant `rotor`"), "{e}");
     }

@@ -17,7 +17,6 @@
 //!
 //! [`control_time`] gives the median and 99th percentile of one position / attitude update [µs].
 
-use crate::analysis::Window;
 use crate::sim::{ControlTimes, Trace, TraceRow};
 
 pub use crate::analysis::usable_rows;
@@ -169,79 +168,174 @@ pub fn control_time(times: &ControlTimes) -> ControlTime {
 }
 
 /// Computes every index of `docs/metrics.md` from `trace`: a function of the trace alone, so
-/// the same run gives bit-identical metrics.
+/// the same run gives bit-identical metrics. It feeds the rows, in order, to a
+/// [`MetricsAccumulator`]: one definition for a whole trace and for a run that keeps none.
 pub fn compute(trace: &Trace) -> Metrics {
-    let rows = usable_rows(trace);
-    let mut m = Metrics::default();
-    let (Some(first), Some(last)) = (rows.first(), rows.last()) else {
-        return m;
-    };
-    m.duration_s = last.t - first.t;
-    let mut ise = [0.0; 6];
-    let mut iae = [0.0; 6];
-    let mut iadu = [0.0; 4];
-    let mut final_max = [0.0f64; 6];
-    let mut prev_e = errors(first);
-    let mut prev_u = inputs(first);
-    let mut prev_t = first.t;
-    for (k, row) in rows.iter().enumerate() {
+    let mut acc = MetricsAccumulator::new(trace.plant_step);
+    for row in &trace.rows {
+        acc.push(row);
+    }
+    acc.finish()
+}
+
+/// Running maxima of |e| per coordinate over the trailing final window: a monotone queue of
+/// (step, |e|) per coordinate, so the maximum over the rows with step ≥ last step − W is the
+/// front of each queue (the same rows as `Window::Last(FINAL_WINDOW_S)` of a whole trace).
+#[derive(Debug, Clone)]
+struct TrailingMax {
+    /// W: the window's length in plant steps, round(4 s / h).
+    steps: u64,
+    queues: [std::collections::VecDeque<(u64, f64)>; 6],
+}
+
+impl TrailingMax {
+    fn new(steps: u64) -> Self {
+        // At most W + 1 entries per queue when rows come one per step (a run's trace): reserved
+        // here, so pushing never allocates. The reservation is capped for a degenerate step.
+        let capacity = (steps.saturating_add(1)).min(1 << 20) as usize;
+        Self {
+            steps,
+            queues: std::array::from_fn(|_| std::collections::VecDeque::with_capacity(capacity)),
+        }
+    }
+
+    fn push(&mut self, step: u64, e: &[f64; 6]) {
+        for (q, value) in self.queues.iter_mut().zip(e.map(f64::abs)) {
+            while q.back().is_some_and(|&(_, v)| v <= value) {
+                q.pop_back();
+            }
+            q.push_back((step, value));
+            while q.front().is_some_and(|&(s, _)| s.saturating_add(self.steps) < step) {
+                q.pop_front();
+            }
+        }
+    }
+
+    fn max(&self) -> [f64; 6] {
+        std::array::from_fn(|i| self.queues[i].front().map_or(0.0, |&(_, v)| v.max(0.0)))
+    }
+}
+
+/// The metrics of a run accumulated row by row (`docs/metrics.md`), so that a run need not keep
+/// its trace: [`compute`] is this fed every row of a trace, and the simulator can feed it as it
+/// steps. Rows must come in time order; from the first non-finite row on, rows are ignored (the
+/// usable rows end there, as in [`usable_rows`]). Pushing a row never allocates.
+#[derive(Debug, Clone)]
+pub struct MetricsAccumulator {
+    first_t: Option<f64>,
+    last: Option<TraceRow>,
+    /// A non-finite row was pushed: the rows after it are not used.
+    cut: bool,
+    rows: u64,
+    ise: [f64; 6],
+    iae: [f64; 6],
+    iadu: [f64; 4],
+    final_max: TrailingMax,
+    saturated_rows: u64,
+    position_updates: u64,
+    thrust_limited: u64,
+    tilt_limited: u64,
+}
+
+impl MetricsAccumulator {
+    /// An accumulator for rows one plant step `plant_step` [s] apart (sets the final window,
+    /// round(4 s / h) steps; a step ≤ 0 or not finite gives a window of the last row only).
+    pub fn new(plant_step: f64) -> Self {
+        let steps = if plant_step > 0.0 && plant_step.is_finite() {
+            (FINAL_WINDOW_S / plant_step).round() as u64
+        } else {
+            0
+        };
+        Self {
+            first_t: None,
+            last: None,
+            cut: false,
+            rows: 0,
+            ise: [0.0; 6],
+            iae: [0.0; 6],
+            iadu: [0.0; 4],
+            final_max: TrailingMax::new(steps),
+            saturated_rows: 0,
+            position_updates: 0,
+            thrust_limited: 0,
+            tilt_limited: 0,
+        }
+    }
+
+    /// Adds the next row of the run.
+    pub fn push(&mut self, row: &TraceRow) {
+        if self.cut {
+            return;
+        }
+        if !row.is_finite() {
+            self.cut = true;
+            return;
+        }
         let e = errors(row);
-        if k > 0 {
-            let dt = row.t - prev_t;
-            let u = inputs(row);
+        if let Some(prev) = &self.last {
+            let dt = row.t - prev.t;
+            let prev_e = errors(prev);
+            let (u, prev_u) = (inputs(row), inputs(prev));
             for i in 0..6 {
-                ise[i] += 0.5 * dt * (prev_e[i] * prev_e[i] + e[i] * e[i]);
-                iae[i] += 0.5 * dt * (prev_e[i].abs() + e[i].abs());
+                self.ise[i] += 0.5 * dt * (prev_e[i] * prev_e[i] + e[i] * e[i]);
+                self.iae[i] += 0.5 * dt * (prev_e[i].abs() + e[i].abs());
             }
             for i in 0..4 {
-                iadu[i] += (u[i] - prev_u[i]).abs();
+                self.iadu[i] += (u[i] - prev_u[i]).abs();
             }
-            prev_u = u;
-        }
-        prev_e = e;
-        prev_t = row.t;
-    }
-    // The final window [T − 4 s, T], decided on step counts, not floats.
-    for row in Window::Last(FINAL_WINDOW_S).rows(trace) {
-        let e = errors(row);
-        for i in 0..6 {
-            final_max[i] = final_max[i].max(e[i].abs());
-        }
-    }
-    let rmse = ise.map(|v| {
-        if m.duration_s > 0.0 {
-            (v / m.duration_s).sqrt()
         } else {
-            0.0
+            self.first_t = Some(row.t);
         }
-    });
-    m.ise = PerCoordinate::from_array(ise);
-    m.iae = PerCoordinate::from_array(iae);
-    m.rmse = PerCoordinate::from_array(rmse);
-    m.final_max_error = PerCoordinate::from_array(final_max);
-    m.iadu = PerInput {
-        thrust: iadu[0],
-        tau_phi: iadu[1],
-        tau_theta: iadu[2],
-        tau_psi: iadu[3],
-    };
-    // Plant steps are the rows followed by an integration step: every row used if the trace was
-    // cut at a non-finite row (all of them were integrated), else all but the last row.
-    let steps = if rows.len() < trace.rows.len() {
-        rows
-    } else {
-        &rows[..rows.len() - 1]
-    };
-    if !steps.is_empty() {
-        m.actuator_saturation_fraction =
-            steps.iter().filter(|r| r.actuator_saturated).count() as f64 / steps.len() as f64;
+        self.final_max.push(row.step, &e);
+        self.rows += 1;
+        self.saturated_rows += u64::from(row.actuator_saturated);
+        self.position_updates += u64::from(row.position_update);
+        self.thrust_limited += u64::from(row.thrust_limited);
+        self.tilt_limited += u64::from(row.tilt_limited);
+        self.last = Some(*row);
     }
-    let updates = rows.iter().filter(|r| r.position_update).count();
-    if updates > 0 {
-        m.thrust_limit_fraction =
-            rows.iter().filter(|r| r.thrust_limited).count() as f64 / updates as f64;
-        m.tilt_limit_fraction =
-            rows.iter().filter(|r| r.tilt_limited).count() as f64 / updates as f64;
+
+    /// The metrics of the rows pushed so far.
+    pub fn finish(&self) -> Metrics {
+        let mut m = Metrics::default();
+        let (Some(first_t), Some(last)) = (self.first_t, &self.last) else {
+            return m;
+        };
+        m.duration_s = last.t - first_t;
+        let rmse = self.ise.map(|v| {
+            if m.duration_s > 0.0 {
+                (v / m.duration_s).sqrt()
+            } else {
+                0.0
+            }
+        });
+        m.ise = PerCoordinate::from_array(self.ise);
+        m.iae = PerCoordinate::from_array(self.iae);
+        m.rmse = PerCoordinate::from_array(rmse);
+        m.final_max_error = PerCoordinate::from_array(self.final_max.max());
+        m.iadu = PerInput {
+            thrust: self.iadu[0],
+            tau_phi: self.iadu[1],
+            tau_theta: self.iadu[2],
+            tau_psi: self.iadu[3],
+        };
+        // Plant steps are the rows followed by an integration step: every row used if the rows
+        // were cut at a non-finite row (all of them were integrated), else all but the last.
+        let (steps, saturated) = if self.cut {
+            (self.rows, self.saturated_rows)
+        } else {
+            (
+                self.rows - 1,
+                self.saturated_rows - u64::from(last.actuator_saturated),
+            )
+        };
+        if steps > 0 {
+            m.actuator_saturation_fraction = saturated as f64 / steps as f64;
+        }
+        if self.position_updates > 0 {
+            m.thrust_limit_fraction = self.thrust_limited as f64 / self.position_updates as f64;
+            m.tilt_limit_fraction = self.tilt_limited as f64 / self.position_updates as f64;
+        }
+        m
     }
-    m
 }

@@ -1,24 +1,3 @@
-//! The built-in scenarios: the TOML files of `scenarios/`, embedded at build time.
+//! The built-in scenarios (embedded by the library: `quadctl::scenario::builtin`).
 
-/// (name, file text) of every built-in scenario.
-pub const BUILTIN: &[(&str, &str)] = &[
-    ("circle", include_str!("../../../scenarios/circle.toml")),
-    (
-        "stretches",
-        include_str!("../../../scenarios/stretches.toml"),
-    ),
-];
-
-/// The text of the built-in scenario `name`.
-pub fn find(name: &str) -> Option<&'static str> {
-    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
-}
-
-/// The names of the built-in scenarios, for messages.
-pub fn names() -> String {
-    BUILTIN
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
-}
+pub use quadctl::scenario::builtin::{find, names, BUILTIN};

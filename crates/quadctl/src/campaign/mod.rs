@@ -5,18 +5,34 @@
 //! - [`draws`]: the distributions, their supports and the counter-based per-draw streams;
 //! - [`statistics`]: Wilson interval, summaries, bootstrap of the median paired difference, win
 //!   share; [`wilcoxon`]: the signed-rank test as `scipy.stats.wilcoxon` computes it;
-//! - [`spec`] (feature `serde`): the campaign file's tables and their validation.
+//! - [`spec`] (feature `serde`): the campaign file's tables and their validation;
+//! - [`runner`] (feature `serde`): [`Campaign`], loaded and checked against its bases, run over
+//!   a range of draws in parallel into [`RunRow`]s; [`csv_line`]: a row as a `runs.csv` line and
+//!   back; [`summary`]: `summary.json` from the rows; [`builtin`]: the built-in campaigns.
 
 #![deny(missing_docs)]
 
+#[cfg(feature = "serde")]
+pub mod builtin;
+#[cfg(feature = "serde")]
+pub mod csv_line;
 pub mod draws;
+#[cfg(feature = "serde")]
+pub mod runner;
 #[cfg(feature = "serde")]
 pub mod spec;
 pub mod statistics;
+#[cfg(feature = "serde")]
+pub mod summary;
 pub mod value;
 pub mod wilcoxon;
 
 pub use draws::{Distribution, Draw, DrawPlan, Source, Support, Varied, VaryError};
 #[cfg(feature = "serde")]
+#[cfg(feature = "serde")]
+pub use runner::{metric_columns, Campaign, CampaignError, RunRow};
+#[cfg(feature = "serde")]
 pub use spec::{CampaignFile, CampaignSpec, SpecError};
+#[cfg(feature = "serde")]
+pub use summary::Summary;
 pub use value::Value;

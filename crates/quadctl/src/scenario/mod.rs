@@ -10,7 +10,11 @@
 //! disturbances (the built-in scenario files, `scenarios/*.toml`, list the paper's gusts
 //! explicitly).
 
+#[cfg(feature = "serde")]
+pub mod builtin;
 pub mod disturbance;
+#[cfg(feature = "serde")]
+pub mod load;
 pub mod tables;
 
 pub use disturbance::{DisturbanceConfig, DisturbanceKind};

@@ -1,0 +1,566 @@
+//! Running a campaign (docs/campaign.md §2–4): load a campaign file, check every key and the
+//! whole support of every distribution against each base, then fly draws over a range of
+//! indices in parallel and return one [`RunRow`] per (draw, base, controller).
+//!
+//! ```no_run
+//! use quadctl::campaign::Campaign;
+//! let c = Campaign::load("paper-mc").unwrap();
+//! let rows = c.run_range(0..10, 2, &|row| eprintln!("draw {} done", row.draw)).unwrap();
+//! assert_eq!(rows.len(), 10 * c.runs_per_draw());
+//! ```
+//!
+//! Every run of draw i is a function of (campaign file, i) alone (§2), so the rows of a range
+//! are the same whatever `jobs`, the order in which runs finish, or how the draws are split.
+//! The rows come back sorted by (draw, base, controller), bases and controllers in file order.
+
+use super::builtin;
+use super::draws::Draw;
+use super::spec::{CampaignFile, CampaignSpec, SpecError};
+use super::value::Value;
+use crate::metrics::{self, Metrics};
+use crate::scenario::load::{self, LoadError, Source};
+use crate::scenario::Scenario;
+use crate::sim::{RunOutput, Termination};
+use rayon::prelude::*;
+use std::fmt;
+use std::ops::Range;
+
+/// The `termination` of a run whose drawn scenario failed validation (its values combined into
+/// an invalid scenario although each is valid alone); `reason` then holds the key.
+pub const INVALID: &str = "invalid";
+
+/// A campaign that cannot be loaded or run. Every variant names the file and the key.
+#[derive(Debug, Clone, PartialEq)]
+pub enum CampaignError {
+    /// The campaign file cannot be read.
+    Read {
+        /// The file (or name) given.
+        file: String,
+        /// Why.
+        message: String,
+    },
+    /// The campaign file breaks a rule of its own (names the key).
+    Spec {
+        /// The file.
+        file: String,
+        /// The rule.
+        error: SpecError,
+    },
+    /// A base, a `set` or a controller's `set` gives an invalid scenario.
+    Scenario {
+        /// The campaign file.
+        file: String,
+        /// The loader's message (names the scenario, the key and the rule).
+        error: LoadError,
+    },
+    /// A value in the support of a varied key gives an invalid scenario.
+    Support {
+        /// The campaign file.
+        file: String,
+        /// The varied key.
+        key: String,
+        /// The value of its support that is refused.
+        value: String,
+        /// The loader's message.
+        error: LoadError,
+    },
+    /// `jobs` threads could not be started.
+    Threads(String),
+}
+
+impl std::error::Error for CampaignError {}
+
+impl fmt::Display for CampaignError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Self::Read { file, message } => write!(f, "{file}: {message}"),
+            Self::Spec { file, error } => write!(f, "{file}: {error}"),
+            Self::Scenario { file, error } => write!(f, "{file}: {error}"),
+            Self::Support {
+                file,
+                key,
+                value,
+                error,
+            } => write!(
+                f,
+                "{file}: vary `{key}`: the distribution can draw {value}, which gives an invalid \
+                 scenario: {}",
+                error.message
+            ),
+            Self::Threads(message) => write!(f, "cannot start the worker threads: {message}"),
+        }
+    }
+}
+
+/// One run: a draw flown on one base with one controller (a line of `runs.csv`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRow {
+    /// The draw index i.
+    pub draw: u64,
+    /// The base's name as the campaign file gives it.
+    pub base: String,
+    /// The controller's label.
+    pub controller: String,
+    /// The drawn value of each varied key, in `[[vary]]` order.
+    pub values: Vec<Value>,
+    /// `completed`, `diverged` or [`INVALID`].
+    pub termination: String,
+    /// Empty for a completed run; the divergence reason (`tilt`, `position`, `non_finite`, …),
+    /// or for an invalid draw the key that was refused.
+    pub reason: String,
+    /// Every scalar metric, in [`metric_columns`] order (a diverged run: over its usable rows;
+    /// an invalid draw: NaN).
+    pub metrics: Vec<f64>,
+}
+
+/// The scalar metrics of `metrics.json` as `runs.csv` columns, in this order.
+pub fn metric_columns() -> Vec<String> {
+    metric_values(&Metrics::default())
+        .into_iter()
+        .map(|(name, _)| name)
+        .collect()
+}
+
+/// The scalar metrics of `m`, named as their [`metric_columns`].
+pub fn metric_values(m: &Metrics) -> Vec<(String, f64)> {
+    let mut out = vec![("duration_s".to_string(), m.duration_s)];
+    let coordinates = ["x", "y", "z", "phi", "theta", "psi"];
+    for (group, values) in [
+        ("ise", m.ise),
+        ("iae", m.iae),
+        ("rmse", m.rmse),
+        ("final_max_error", m.final_max_error),
+    ] {
+        for (c, v) in coordinates.iter().zip(values.to_array()) {
+            out.push((format!("{group}_{c}"), v));
+        }
+    }
+    for (c, v) in ["thrust", "tau_phi", "tau_theta", "tau_psi"]
+        .iter()
+        .zip(m.iadu.to_array())
+    {
+        out.push((format!("iadu_{c}"), v));
+    }
+    out.push((
+        "actuator_saturation_fraction".into(),
+        m.actuator_saturation_fraction,
+    ));
+    out.push(("thrust_limit_fraction".into(), m.thrust_limit_fraction));
+    out.push(("tilt_limit_fraction".into(), m.tilt_limit_fraction));
+    out
+}
+
+impl RunRow {
+    /// The metric `name` (a [`metric_columns`] entry), if there is one.
+    pub fn metric(&self, name: &str) -> Option<f64> {
+        let i = metric_columns().iter().position(|c| c == name)?;
+        self.metrics.get(i).copied()
+    }
+
+    /// Position ISE, ise_x + ise_y + ise_z [m²·s]: the figure of merit of the ECDF and of
+    /// `--keep-traces` (docs/campaign.md §4).
+    pub fn position_ise(&self) -> f64 {
+        let m = &self.metrics;
+        // duration_s, then ise_x, ise_y, ise_z.
+        m[1] + m[2] + m[3]
+    }
+
+    /// True for a completed run.
+    pub fn is_completed(&self) -> bool {
+        self.termination == "completed"
+    }
+}
+
+/// One (base, controller) pair: the base's text and the overrides of the campaign and of the
+/// controller.
+#[derive(Debug, Clone)]
+struct Template {
+    /// The base's name in messages (`circle (built-in)` or the path).
+    name: String,
+    /// The base's TOML text.
+    text: String,
+    sets: Vec<String>,
+}
+
+impl Template {
+    /// The base with `extra` assignments after the template's, loaded and validated.
+    fn load(&self, extra: impl IntoIterator<Item = String>) -> Result<Scenario, LoadError> {
+        let mut sets = self.sets.clone();
+        sets.extend(extra);
+        let source = Source {
+            name: self.name.clone(),
+            text: self.text.clone(),
+        };
+        load::parse(&source, &sets)
+    }
+}
+
+/// A loaded, checked campaign.
+#[derive(Debug, Clone)]
+pub struct Campaign {
+    file_name: String,
+    text: String,
+    file: CampaignFile,
+    spec: CampaignSpec,
+    /// Indexed [base][controller].
+    templates: Vec<Vec<Template>>,
+}
+
+/// `KEY=VALUE` in the loader's spelling (values as TOML).
+fn assignment(key: &str, value: &Value) -> String {
+    format!("{key}={value}")
+}
+
+/// The built-in campaign `spec`, or the text of the file at `spec`.
+fn read_campaign(spec: &str) -> Result<(String, String), CampaignError> {
+    let looks_like_path = spec.contains('/') || spec.contains('\\') || spec.ends_with(".toml");
+    if !looks_like_path {
+        if let Some(text) = builtin::find(spec) {
+            return Ok((format!("{spec} (built-in)"), text.to_string()));
+        }
+    }
+    let read = |message: String| CampaignError::Read {
+        file: spec.to_string(),
+        message,
+    };
+    let meta = std::fs::metadata(spec).map_err(|e| {
+        read(if looks_like_path {
+            format!("cannot read the file: {e}")
+        } else {
+            format!(
+                "no such file, and no built-in campaign of that name (built-in: {})",
+                builtin::names()
+            )
+        })
+    })?;
+    if !meta.is_file() || meta.len() > 16 << 20 {
+        return Err(read(
+            "cannot read the file: not a regular file of at most 16 MiB".into(),
+        ));
+    }
+    let text =
+        std::fs::read_to_string(spec).map_err(|e| read(format!("cannot read the file: {e}")))?;
+    Ok((spec.to_string(), text))
+}
+
+impl Campaign {
+    /// Loads a campaign: a built-in name (`paper-mc`) or a campaign file path. Checks the file
+    /// (docs/campaign.md §1), every base with the campaign's and each controller's `set`, and the
+    /// extremes of every varied key's support on every base with every controller, so that a
+    /// campaign that could draw an invalid scenario is refused here, naming the key.
+    ///
+    /// # Errors
+    /// [`CampaignError::Read`], [`CampaignError::Spec`], [`CampaignError::Scenario`] or
+    /// [`CampaignError::Support`].
+    pub fn load(spec: &str) -> Result<Self, CampaignError> {
+        let (file_name, text) = read_campaign(spec)?;
+        Self::from_text(&file_name, &text)
+    }
+
+    /// As [`Campaign::load`], from a campaign file's text; `file_name` names it in messages.
+    ///
+    /// # Errors
+    /// As [`Campaign::load`].
+    pub fn from_text(file_name: &str, text: &str) -> Result<Self, CampaignError> {
+        let spec_error = |error| CampaignError::Spec {
+            file: file_name.to_string(),
+            error,
+        };
+        let file = CampaignFile::from_toml(text).map_err(spec_error)?;
+        let spec = file.validate().map_err(spec_error)?;
+        let scenario_error = |error| CampaignError::Scenario {
+            file: file_name.to_string(),
+            error,
+        };
+        let mut templates = Vec::with_capacity(spec.bases.len());
+        for base in &spec.bases {
+            let source = load::read_source(base).map_err(scenario_error)?;
+            let mut row = Vec::with_capacity(spec.controllers.len());
+            for c in &spec.controllers {
+                let sets: Vec<String> = spec
+                    .set
+                    .iter()
+                    .chain(&c.set)
+                    .map(|(k, v)| assignment(k, v))
+                    .collect();
+                let t = Template {
+                    name: source.name.clone(),
+                    text: source.text.clone(),
+                    sets,
+                };
+                t.load([]).map_err(scenario_error)?;
+                row.push(t);
+            }
+            templates.push(row);
+        }
+        let campaign = Self {
+            file_name: file_name.to_string(),
+            text: text.to_string(),
+            file,
+            spec,
+            templates,
+        };
+        campaign.check_supports()?;
+        Ok(campaign)
+    }
+
+    /// Each varied key at each extreme of its support (`Support::extremes`), the other keys at
+    /// their base values, on every base with every controller.
+    fn check_supports(&self) -> Result<(), CampaignError> {
+        for (i, varied) in self.spec.plan.varied().iter().enumerate() {
+            let Some(support) = self.spec.plan.support(i) else {
+                continue;
+            };
+            for value in support.extremes() {
+                for t in self.templates.iter().flatten() {
+                    t.load([assignment(&varied.key, &value)]).map_err(|error| CampaignError::Support {
+                        file: self.file_name.clone(),
+                        key: varied.key.clone(),
+                        value: value.to_string(),
+                        error,
+                    })?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The campaign's name.
+    pub fn name(&self) -> &str {
+        &self.spec.name
+    }
+
+    /// The file (or built-in name) it was loaded from.
+    pub fn file_name(&self) -> &str {
+        &self.file_name
+    }
+
+    /// The campaign file's text as given.
+    pub fn text(&self) -> &str {
+        &self.text
+    }
+
+    /// The validated campaign.
+    pub fn spec(&self) -> &CampaignSpec {
+        &self.spec
+    }
+
+    /// The campaign as run, every default written out (`campaign.toml`), as TOML.
+    ///
+    /// # Errors
+    /// A message if the file cannot be written as TOML (it always can).
+    pub fn resolved_toml(&self) -> Result<String, String> {
+        toml::to_string(&self.file).map_err(|e| e.to_string())
+    }
+
+    /// The number of draws (`campaign.runs`).
+    pub fn draw_count(&self) -> u64 {
+        self.spec.runs
+    }
+
+    /// Runs per draw: bases × controllers.
+    pub fn runs_per_draw(&self) -> usize {
+        self.spec.bases.len() * self.spec.controllers.len()
+    }
+
+    /// The varied keys, in `[[vary]]` order.
+    pub fn varied_keys(&self) -> Vec<String> {
+        self.spec
+            .plan
+            .varied()
+            .iter()
+            .map(|v| v.key.clone())
+            .collect()
+    }
+
+    /// The columns of `runs.csv`: `draw`, `base`, `controller`, each varied key, `termination`,
+    /// `reason`, then [`metric_columns`].
+    pub fn columns(&self) -> Vec<String> {
+        let mut c: Vec<String> = ["draw", "base", "controller"]
+            .map(String::from)
+            .to_vec();
+        c.extend(self.varied_keys());
+        c.push("termination".into());
+        c.push("reason".into());
+        c.extend(metric_columns());
+        c
+    }
+
+    /// Draw `index`'s values.
+    pub fn draw(&self, index: u64) -> Draw {
+        self.spec.plan.draw(index)
+    }
+
+    /// The scenario of draw `index` on base `base` with controller `controller` (indices in
+    /// file order), validated.
+    ///
+    /// # Errors
+    /// The loader's message if the drawn values give an invalid scenario.
+    pub fn scenario(
+        &self,
+        index: u64,
+        base: usize,
+        controller: usize,
+    ) -> Result<Scenario, LoadError> {
+        let t = self
+            .templates
+            .get(base)
+            .and_then(|b| b.get(controller))
+            .ok_or_else(|| LoadError {
+                source: self.file_name.clone(),
+                message: format!("no base {base} with controller {controller} in this campaign"),
+            })?;
+        t.load(
+            self.draw(index)
+                .values
+                .iter()
+                .map(|(k, v)| assignment(k, v)),
+        )
+    }
+
+    /// Flies draw `index` on base `base` with controller `controller` and keeps the trace
+    /// (`--keep-traces`: a rerun gives the same run bit for bit).
+    ///
+    /// # Errors
+    /// As [`Campaign::scenario`].
+    pub fn trace(
+        &self,
+        index: u64,
+        base: usize,
+        controller: usize,
+    ) -> Result<(Scenario, RunOutput), LoadError> {
+        let s = self.scenario(index, base, controller)?;
+        let mut sim = s.build().map_err(|e| LoadError {
+            source: s.name.clone(),
+            message: e.to_string(),
+        })?;
+        let run = sim.run();
+        Ok((s, run))
+    }
+
+    /// The row of one run.
+    fn run_one(&self, draw: &Draw, base: usize, controller: usize) -> RunRow {
+        let mut row = RunRow {
+            draw: draw.index,
+            base: self.spec.bases[base].clone(),
+            controller: self.spec.controllers[controller].label.clone(),
+            values: draw.values.iter().map(|(_, v)| v.clone()).collect(),
+            termination: INVALID.into(),
+            reason: String::new(),
+            metrics: vec![f64::NAN; metric_columns().len()],
+        };
+        let built = self
+            .scenario(draw.index, base, controller)
+            .and_then(|s| {
+                s.build().map_err(|e| LoadError {
+                    source: s.name.clone(),
+                    message: e.to_string(),
+                })
+            });
+        let mut sim = match built {
+            Ok(sim) => sim,
+            Err(e) => {
+                // The message starts with the key ("plant.mass_scale: must be …").
+                row.reason = e.message.split(':').next().unwrap_or("").to_string();
+                return row;
+            }
+        };
+        let run = sim.run();
+        let m = metrics::compute(&run.trace);
+        row.metrics = metric_values(&m).into_iter().map(|(_, v)| v).collect();
+        match &run.termination {
+            Termination::Completed => row.termination = "completed".into(),
+            Termination::Diverged { reason, .. } => {
+                row.termination = "diverged".into();
+                row.reason = reason.name().into();
+            }
+        }
+        row
+    }
+
+    /// Runs the draws `range` (indices ≥ [`Campaign::draw_count`] are skipped) on `jobs` threads
+    /// (0: all cores), calling `on_row` as each run finishes (from the worker threads, in any
+    /// order); returns the rows sorted by (draw, base, controller).
+    ///
+    /// # Errors
+    /// [`CampaignError::Threads`] if the thread pool cannot be started.
+    pub fn run_range(
+        &self,
+        range: Range<u64>,
+        jobs: usize,
+        on_row: &(dyn Fn(&RunRow) + Sync),
+    ) -> Result<Vec<RunRow>, CampaignError> {
+        let end = range.end.min(self.draw_count());
+        let draws: Vec<u64> = (range.start..end).collect();
+        self.run_draws(&draws, jobs, on_row)
+    }
+
+    /// As [`Campaign::run_range`], for any list of draw indices (a shard, the draws a resumed
+    /// campaign misses). Each (draw, base, controller) run is one task.
+    ///
+    /// # Errors
+    /// As [`Campaign::run_range`].
+    pub fn run_draws(
+        &self,
+        draws: &[u64],
+        jobs: usize,
+        on_row: &(dyn Fn(&RunRow) + Sync),
+    ) -> Result<Vec<RunRow>, CampaignError> {
+        self.run_tasks(&self.tasks(draws), jobs, on_row)
+    }
+
+    /// Every (draw, base, controller) of `draws` (indices ≥ the draw count skipped).
+    pub fn tasks(&self, draws: &[u64]) -> Vec<(u64, usize, usize)> {
+        let (nb, nc) = (self.spec.bases.len(), self.spec.controllers.len());
+        draws
+            .iter()
+            .filter(|&&d| d < self.draw_count())
+            .flat_map(|&d| (0..nb).flat_map(move |b| (0..nc).map(move |c| (d, b, c))))
+            .collect()
+    }
+
+    /// Runs the given (draw, base, controller) tasks, as [`Campaign::run_range`].
+    ///
+    /// # Errors
+    /// As [`Campaign::run_range`].
+    pub fn run_tasks(
+        &self,
+        tasks: &[(u64, usize, usize)],
+        jobs: usize,
+        on_row: &(dyn Fn(&RunRow) + Sync),
+    ) -> Result<Vec<RunRow>, CampaignError> {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(jobs)
+            .build()
+            .map_err(|e| CampaignError::Threads(e.to_string()))?;
+        let mut rows: Vec<(usize, usize, RunRow)> = pool.install(|| {
+            tasks
+                .par_iter()
+                .map(|&(d, b, c)| {
+                    let row = self.run_one(&self.draw(d), b, c);
+                    on_row(&row);
+                    (b, c, row)
+                })
+                .collect()
+        });
+        rows.sort_by_key(|(b, c, r)| (r.draw, *b, *c));
+        Ok(rows.into_iter().map(|(_, _, r)| r).collect())
+    }
+
+    /// The (base, controller) indices of a row, if its names are the campaign's.
+    pub fn position_of(&self, row: &RunRow) -> Option<(usize, usize)> {
+        let b = self.spec.bases.iter().position(|b| *b == row.base)?;
+        let c = self
+            .spec
+            .controllers
+            .iter()
+            .position(|c| c.label == row.controller)?;
+        Some((b, c))
+    }
+
+    /// Sorts rows by (draw, base, controller) in file order (rows of other names last).
+    pub fn sort_rows(&self, rows: &mut [RunRow]) {
+        rows.sort_by_key(|r| (r.draw, self.position_of(r).unwrap_or((usize::MAX, usize::MAX))));
+    }
+
+}

@@ -1,0 +1,25 @@
+//! The built-in scenarios: the TOML files of the repository's `scenarios/`, embedded at build
+//! time (the `serde` feature).
+
+/// (name, file text) of every built-in scenario.
+pub const BUILTIN: &[(&str, &str)] = &[
+    ("circle", include_str!("../../../../scenarios/circle.toml")),
+    (
+        "stretches",
+        include_str!("../../../../scenarios/stretches.toml"),
+    ),
+];
+
+/// The text of the built-in scenario `name`.
+pub fn find(name: &str) -> Option<&'static str> {
+    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// The names of the built-in scenarios, for messages.
+pub fn names() -> String {
+    BUILTIN
+        .iter()
+        .map(|(n, _)| *n)
+        .collect::<Vec<_>>()
+        .join(", ")
+}

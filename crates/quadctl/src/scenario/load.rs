@@ -1,0 +1,432 @@
+//! Reading a scenario (the `serde` feature): a built-in name or a TOML file, `KEY=VALUE`
+//! overrides (the command line's `--set`: dotted keys, `[i]` or `.i` indices), typed
+//! deserialisation with the dotted path of any bad key, then the library's validation.
+//!
+//! Every failure is a [`LoadError`] whose message names the source, the key and the rule;
+//! nothing here panics on any input. The command line, the campaigns and the Python package
+//! all read scenarios through [`load`], so they accept the same files with the same messages.
+
+use super::builtin;
+use super::Scenario;
+use std::fmt;
+use std::path::Path;
+
+/// A scenario that cannot be read (the command line exits with status 2 and prints it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadError {
+    /// The file (or built-in name, or `--set`) the problem is in.
+    pub source: String,
+    /// What is wrong, naming the key and the rule.
+    pub message: String,
+}
+
+impl std::error::Error for LoadError {}
+
+impl fmt::Display for LoadError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.source, self.message)
+    }
+}
+
+fn error(source: &str, message: impl Into<String>) -> LoadError {
+    LoadError {
+        source: source.to_string(),
+        message: message.into(),
+    }
+}
+
+/// A scenario's text and a name for messages.
+pub struct Source {
+    /// `circle (built-in)` or the file path.
+    pub name: String,
+    /// The TOML text.
+    pub text: String,
+}
+
+/// Finds `spec`: a built-in scenario name, or a path to a TOML file.
+///
+/// # Errors
+/// No such built-in or file, a file that cannot be read, not UTF-8, or too large.
+pub fn read_source(spec: &str) -> Result<Source, LoadError> {
+    let looks_like_path = spec.contains('/') || spec.contains('\\') || spec.ends_with(".toml");
+    if !looks_like_path {
+        if let Some(text) = builtin::find(spec) {
+            return Ok(Source {
+                name: format!("{spec} (built-in)"),
+                text: text.to_string(),
+            });
+        }
+        if !Path::new(spec).exists() {
+            return Err(error(
+                spec,
+                format!(
+                    "no such file, and no built-in scenario of that name (built-in: {})",
+                    builtin::names()
+                ),
+            ));
+        }
+    }
+    let bytes = read_bounded(spec)?;
+    let text = String::from_utf8(bytes).map_err(|e| {
+        error(
+            spec,
+            format!(
+                "the file is not valid UTF-8 (first bad byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
+        )
+    })?;
+    Ok(Source {
+        name: spec.to_string(),
+        text,
+    })
+}
+
+/// Largest scenario file read (a scenario is a few kB; this refuses `/dev/zero` and the like).
+const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// The bytes of a regular file of at most [`MAX_FILE_BYTES`] (a FIFO or a device would block
+/// or never end).
+fn read_bounded(spec: &str) -> Result<Vec<u8>, LoadError> {
+    use std::io::Read;
+    let meta =
+        std::fs::metadata(spec).map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
+    if !meta.is_file() {
+        return Err(error(spec, "cannot read the file: not a regular file"));
+    }
+    let file =
+        std::fs::File::open(spec).map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_FILE_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
+    if bytes.len() as u64 > MAX_FILE_BYTES {
+        return Err(error(
+            spec,
+            format!("the file is larger than {} MiB", MAX_FILE_BYTES >> 20),
+        ));
+    }
+    Ok(bytes)
+}
+
+/// One segment of a `--set` key path.
+#[derive(Debug, Clone, PartialEq)]
+enum Segment {
+    Key(String),
+    Index(usize),
+}
+
+/// `controller.hinf.w1` → keys; `disturbance[2].value` or `disturbance.2.value` → with an
+/// index.
+fn parse_key_path(key: &str) -> Option<Vec<Segment>> {
+    let mut out = Vec::new();
+    for part in key.split('.') {
+        if part.is_empty() {
+            return None;
+        }
+        let (name, rest) = match part.find('[') {
+            Some(i) => (&part[..i], &part[i..]),
+            None => (part, ""),
+        };
+        if !name.is_empty() {
+            match name.parse::<usize>() {
+                Ok(i) if !out.is_empty() => out.push(Segment::Index(i)),
+                _ => out.push(Segment::Key(name.to_string())),
+            }
+        } else if out.is_empty() {
+            return None;
+        }
+        let mut rest = rest;
+        while !rest.is_empty() {
+            let close = rest.find(']')?;
+            let index = rest.get(1..close)?.parse::<usize>().ok()?;
+            out.push(Segment::Index(index));
+            rest = &rest[close + 1..];
+            if !rest.is_empty() && !rest.starts_with('[') {
+                return None;
+            }
+        }
+    }
+    (!out.is_empty()).then_some(out)
+}
+
+/// Parses VALUE as a TOML value; a word that is not TOML (`backstepping`) is taken as a string.
+fn parse_value(raw: &str) -> toml::Value {
+    format!("v = {raw}")
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()))
+}
+
+/// Applies one `KEY=VALUE` to the document. Tables on the way are created if missing; array
+/// elements must exist.
+fn apply_set(doc: &mut toml::Table, assignment: &str) -> Result<(), LoadError> {
+    let source = format!("--set {assignment}");
+    let (key, raw) = assignment
+        .split_once('=')
+        .ok_or_else(|| error(&source, "expected KEY=VALUE, e.g. plant.mass_scale=1.3"))?;
+    let key = key.trim();
+    let path = parse_key_path(key).ok_or_else(|| {
+        error(
+            &source,
+            format!("`{key}` is not a dotted key path (e.g. controller.hinf.w1 or disturbance[0].value)"),
+        )
+    })?;
+    let value = parse_value(raw.trim());
+    let (Segment::Key(first), rest) = (&path[0], &path[1..]) else {
+        return Err(error(&source, "a key path starts with a key"));
+    };
+    if rest.is_empty() {
+        doc.insert(first.clone(), value);
+        return Ok(());
+    }
+    let mut here = doc
+        .entry(first.clone())
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+    let mut walked = first.clone();
+    for (i, seg) in rest.iter().enumerate() {
+        let last = i + 1 == rest.len();
+        match seg {
+            Segment::Key(k) => {
+                let table = here
+                    .as_table_mut()
+                    .ok_or_else(|| error(&source, format!("`{walked}` is not a table")))?;
+                walked.push('.');
+                walked.push_str(k);
+                if last {
+                    table.insert(k.clone(), value);
+                    return Ok(());
+                }
+                here = table
+                    .entry(k.clone())
+                    .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+            }
+            Segment::Index(n) => {
+                let array = here
+                    .as_array_mut()
+                    .ok_or_else(|| error(&source, format!("`{walked}` is not an array")))?;
+                let len = array.len();
+                walked.push_str(&format!("[{n}]"));
+                let slot = array.get_mut(*n).ok_or_else(|| {
+                    error(
+                        &source,
+                        format!("`{walked}`: index {n} is out of range (the array has {len} element(s))"),
+                    )
+                })?;
+                if last {
+                    *slot = value;
+                    return Ok(());
+                }
+                here = slot;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The dotted path of a deserialisation error, in the spelling of the scenario file.
+fn key_of(path: &serde_path_to_error::Path) -> String {
+    let mut out = String::new();
+    for seg in path.iter() {
+        match seg {
+            serde_path_to_error::Segment::Seq { index } => out.push_str(&format!("[{index}]")),
+            serde_path_to_error::Segment::Map { key } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(key);
+            }
+            serde_path_to_error::Segment::Enum { variant } => {
+                if !out.is_empty() {
+                    out.push('.');
+                }
+                out.push_str(variant);
+            }
+            serde_path_to_error::Segment::Unknown => out.push_str(".?"),
+        }
+    }
+    out
+}
+
+/// Loads, overrides (`sets`: `KEY=VALUE` each), deserialises and validates a scenario.
+///
+/// # Errors
+/// A [`LoadError`] naming the source, the key and the rule.
+pub fn load(spec: &str, sets: &[String]) -> Result<Scenario, LoadError> {
+    let source = read_source(spec)?;
+    parse(&source, sets)
+}
+
+/// As [`load`], from text already read.
+///
+/// # Errors
+/// As [`load`].
+pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
+    let name = &source.name;
+    let mut doc: toml::Table = source
+        .text
+        .parse()
+        .map_err(|e: toml::de::Error| error(name, e.to_string().trim_end().to_string()))?;
+    for s in sets {
+        apply_set(&mut doc, s)?;
+    }
+    let with_set = |key: &str, message: String| {
+        // A `--set` whose key is this key, or lies inside or around it, is named too.
+        let from_set = sets.iter().find(|s| {
+            s.split_once('=').is_some_and(|(k, _)| {
+                let k = normalise(k);
+                !key.is_empty()
+                    && (k == key
+                        || k.starts_with(&format!("{key}."))
+                        || key.starts_with(&format!("{k}.")))
+            })
+        });
+        match from_set {
+            Some(s) => error(name, format!("{message} (set by --set {s})")),
+            None => error(name, message),
+        }
+    };
+    let document = toml::Value::Table(doc);
+    let scenario: Scenario = serde_path_to_error::deserialize(document.clone()).map_err(|e| {
+        let mut key = key_of(e.path());
+        // toml's own message; its "in `…`" suffix is dropped, the path above is exact.
+        let mut rule = e.inner().message().trim_end().to_string();
+        if let Some(field) = rule
+            .strip_prefix("missing field `")
+            .and_then(|r| r.strip_suffix('`'))
+        {
+            key = join(&key, field);
+            rule = "is required".to_string();
+        } else if rule.contains("expected string only") {
+            // A word was expected (an enum such as `kind`): say which words.
+            rule = match enum_words(&document, &key) {
+                Some(words) => format!("must be one of the words {words} (a quoted string)"),
+                None => "must be a word (a quoted string)".to_string(),
+            };
+        }
+        if key.is_empty() {
+            error(name, rule)
+        } else {
+            with_set(&key, format!("{key}: {rule}"))
+        }
+    })?;
+    // serde fills a struct from an array as readily as from a table (`plant = [2.0]` would set
+    // `mass_scale`): every table of the scenario must be a table in the file too.
+    let resolved = toml::Value::try_from(&scenario)
+        .map_err(|e| error(name, format!("cannot check the scenario's tables: {e}")))?;
+    if let Some((key, found)) = table_shape_mismatch(&document, &resolved, "") {
+        return Err(with_set(
+            &key,
+            format!("{key}: must be a table, got {found}"),
+        ));
+    }
+    scenario
+        .build()
+        .map_err(|e| with_set(&e.key, e.to_string()))?;
+    Ok(scenario)
+}
+
+/// `parent.child`, or `child` at the top.
+fn join(parent: &str, child: &str) -> String {
+    if parent.is_empty() {
+        child.to_string()
+    } else {
+        format!("{parent}.{child}")
+    }
+}
+
+/// The first place where `resolved` has a table but the file has something else.
+fn table_shape_mismatch(
+    file: &toml::Value,
+    resolved: &toml::Value,
+    key: &str,
+) -> Option<(String, &'static str)> {
+    match (file, resolved) {
+        (toml::Value::Table(f), toml::Value::Table(r)) => r.iter().find_map(|(k, rv)| {
+            f.get(k)
+                .and_then(|fv| table_shape_mismatch(fv, rv, &join(key, k)))
+        }),
+        (toml::Value::Array(f), toml::Value::Array(r)) => f
+            .iter()
+            .zip(r)
+            .enumerate()
+            .find_map(|(i, (fv, rv))| table_shape_mismatch(fv, rv, &format!("{key}[{i}]"))),
+        (f, toml::Value::Table(_)) => Some((key.to_string(), f.type_str())),
+        _ => None,
+    }
+}
+
+/// The words an enum key accepts, found by asking serde with a word that is none of them.
+fn enum_words(document: &toml::Value, key: &str) -> Option<String> {
+    let path = parse_key_path(key)?;
+    let mut probe = document.clone();
+    let mut here = &mut probe;
+    for seg in &path {
+        here = match seg {
+            Segment::Key(k) => here.as_table_mut()?.get_mut(k)?,
+            Segment::Index(i) => here.as_array_mut()?.get_mut(*i)?,
+        };
+    }
+    *here = toml::Value::String("\u{1}".into());
+    let e = serde_path_to_error::deserialize::<_, Scenario>(probe).err()?;
+    let message = e.inner().message().to_string();
+    let words = message.split_once("expected ")?.1.trim().to_string();
+    Some(words.trim_start_matches("one of ").to_string())
+}
+
+/// `disturbance.0.value` and `disturbance[0].value` as the latter.
+fn normalise(key: &str) -> String {
+    match parse_key_path(key.trim()) {
+        Some(path) => {
+            let mut out = String::new();
+            for seg in path {
+                match seg {
+                    Segment::Key(k) => {
+                        if !out.is_empty() {
+                            out.push('.');
+                        }
+                        out.push_str(&k);
+                    }
+                    Segment::Index(i) => out.push_str(&format!("[{i}]")),
+                }
+            }
+            out
+        }
+        None => key.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn key_paths_parse_with_both_index_spellings() {
+        assert_eq!(
+            parse_key_path("disturbance[2].value"),
+            parse_key_path("disturbance.2.value")
+        );
+        assert_eq!(
+            parse_key_path("a.b"),
+            Some(vec![Segment::Key("a".into()), Segment::Key("b".into())])
+        );
+        assert_eq!(parse_key_path("a..b"), None);
+        assert_eq!(parse_key_path("[0]"), None);
+        assert_eq!(parse_key_path("a[x]"), None);
+    }
+
+    #[test]
+    fn values_parse_as_toml_or_fall_back_to_strings() {
+        assert_eq!(parse_value("1.3"), toml::Value::Float(1.3));
+        assert_eq!(parse_value("false"), toml::Value::Boolean(false));
+        assert_eq!(
+            parse_value("backstepping"),
+            toml::Value::String("backstepping".into())
+        );
+        assert_eq!(
+            parse_value("[1, 2]"),
+            toml::Value::Array(vec![toml::Value::Integer(1), toml::Value::Integer(2)])
+        );
+    }
+}

@@ -3,6 +3,7 @@
 //! Exit status: 0 done; 1 a run diverged (its files are still written); 2 bad input.
 
 mod builtin;
+mod campaign;
 mod grid;
 mod load;
 mod output;
@@ -69,6 +70,8 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
     },
+    /// Run a Monte Carlo campaign (runs.csv, summary.json, report, figures), or merge shards.
+    Campaign(CampaignArgs),
     /// List the built-in scenarios.
     Scenarios,
     /// Print a built-in scenario file (start your own from a copy).
@@ -83,6 +86,48 @@ enum Command {
         /// Overrides, as for `run`.
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+    },
+}
+
+/// `quadctl campaign FILE [options]` or `quadctl campaign merge DIR... --out DIR`.
+#[derive(clap::Args)]
+#[command(args_conflicts_with_subcommands = true, subcommand_negates_reqs = true)]
+struct CampaignArgs {
+    #[command(subcommand)]
+    action: Option<CampaignAction>,
+    /// A campaign file, or a built-in campaign name (paper-mc).
+    #[arg(required = true)]
+    file: Option<String>,
+    /// Output folder (default out/campaign-<name>).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (default: all cores).
+    #[arg(long, default_value_t = 0)]
+    jobs: usize,
+    /// Run only the draws i with i mod N = I - 1 (1 <= I <= N), e.g. --shard 2/4.
+    #[arg(long, value_name = "I/N")]
+    shard: Option<String>,
+    /// Continue the campaign in --out: run only the draws its runs.csv misses.
+    #[arg(long)]
+    resume: bool,
+    /// Keep trace.csv of the K worst draws per base and controller (by position ISE).
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    keep_traces: usize,
+    /// Fly only the first N draws (overrides campaign.runs).
+    #[arg(long, value_name = "N")]
+    runs: Option<u64>,
+}
+
+#[derive(Subcommand)]
+enum CampaignAction {
+    /// Join the shard folders of one campaign into the folder a single run would have written.
+    Merge {
+        /// The shard folders.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// The merged folder.
+        #[arg(long)]
+        out: PathBuf,
     },
 }
 
@@ -127,6 +172,22 @@ fn execute(cli: Cli) -> Result<(), Failure> {
             run::run_and_write(&s, out, plot)
         }
         Command::Paper { out, sets } => paper::paper(out, &sets),
+        Command::Campaign(a) => match (a.action, a.file) {
+            (Some(CampaignAction::Merge { dirs, out }), _) => campaign::merge(&dirs, &out),
+            (None, Some(file)) => campaign::campaign(campaign::Options {
+                file,
+                out: a.out,
+                jobs: a.jobs,
+                shard: a.shard,
+                resume: a.resume,
+                keep_traces: a.keep_traces,
+                runs: a.runs,
+            }),
+            (None, None) => Err(Failure {
+                code: 2,
+                message: "campaign: name a campaign file (or `merge DIR... --out DIR`)".into(),
+            }),
+        },
         Command::Scenarios => {
             for (name, text) in builtin::BUILTIN {
                 let description = text

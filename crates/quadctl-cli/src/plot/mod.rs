@@ -3,6 +3,7 @@
 //! paper's comparisons (several runs on each figure).
 
 pub mod render;
+pub mod scatter;
 
 use quadctl::scenario::Scenario;
 use quadctl::sim::TraceRow;
@@ -107,6 +108,8 @@ pub enum Plot {
     Lines(Figure),
     /// A 3-D path.
     Path3d(Path3d),
+    /// A grid of scatter panels.
+    Scatter(scatter::Scatter),
 }
 
 impl Plot {
@@ -115,6 +118,7 @@ impl Plot {
         match self {
             Plot::Lines(f) => &f.name,
             Plot::Path3d(p) => &p.name,
+            Plot::Scatter(s) => &s.name,
         }
     }
 }

@@ -53,6 +53,7 @@ where
     match plot {
         Plot::Lines(f) => draw_lines(f, &root)?,
         Plot::Path3d(p) => draw_3d(p, &root)?,
+        Plot::Scatter(s) => super::scatter::draw(s, &root, FAMILY)?,
     }
     root.present()?;
     Ok(())

@@ -1,0 +1,359 @@
+//! `quadctl campaign FILE` and `quadctl campaign merge DIR... --out DIR` (docs/campaign.md §3):
+//! the library's [`Campaign`] run over the draws of a shard, rows appended to `runs.csv` as they
+//! finish, a progress bar, `--resume`, `--keep-traces`, and the outputs of §4.
+
+pub mod figures;
+pub mod folder;
+pub mod progress;
+pub mod report;
+
+use crate::output;
+use crate::Failure;
+use folder::{Appender, State, RUNS};
+use quadctl::campaign::{Campaign, RunRow, Summary};
+use quadctl::metrics;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+fn bad(message: impl Into<String>) -> Failure {
+    Failure {
+        code: 2,
+        message: message.into(),
+    }
+}
+
+/// `--shard I/N`: the draws i with i mod N = I − 1 (1 ≤ I ≤ N).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// I, 1-based.
+    pub index: u64,
+    /// N.
+    pub count: u64,
+}
+
+impl Shard {
+    /// Parses `I/N`.
+    pub fn parse(text: &str) -> Result<Self, String> {
+        let rule = || {
+            format!("--shard {text}: expected I/N with whole numbers 1 <= I <= N (e.g. --shard 1/4)")
+        };
+        let (i, n) = text.split_once('/').ok_or_else(rule)?;
+        let (index, count) = (
+            i.trim().parse::<u64>().map_err(|_| rule())?,
+            n.trim().parse::<u64>().map_err(|_| rule())?,
+        );
+        if index == 0 || count == 0 || index > count {
+            return Err(rule());
+        }
+        Ok(Self { index, count })
+    }
+
+    /// Whether draw `i` is in the shard.
+    pub fn contains(&self, i: u64) -> bool {
+        i % self.count == self.index - 1
+    }
+
+    /// `I/N`.
+    pub fn label(&self) -> String {
+        format!("{}/{}", self.index, self.count)
+    }
+}
+
+/// The options of `quadctl campaign FILE`.
+pub struct Options {
+    /// The campaign file or built-in name.
+    pub file: String,
+    /// Output folder (default `out/campaign-<name>`).
+    pub out: Option<PathBuf>,
+    /// Threads (0: all cores).
+    pub jobs: usize,
+    /// `--shard I/N`.
+    pub shard: Option<String>,
+    /// `--resume`.
+    pub resume: bool,
+    /// `--keep-traces K`.
+    pub keep_traces: usize,
+    /// `--runs N`: fly only the first N draws (a quick look; the folder is another campaign's).
+    pub runs: Option<u64>,
+}
+
+/// Loads a campaign, with `runs` overriding `campaign.runs` if given.
+pub fn load(file: &str, runs: Option<u64>) -> Result<Campaign, Failure> {
+    let c = Campaign::load(file).map_err(|e| bad(e.to_string()))?;
+    match runs {
+        None => Ok(c),
+        Some(n) => {
+            let mut doc: toml::Table = c
+                .text()
+                .parse()
+                .map_err(|e| bad(format!("{}: {e}", c.file_name())))?;
+            if let Some(t) = doc.get_mut("campaign").and_then(|v| v.as_table_mut()) {
+                t.insert("runs".into(), toml::Value::Integer(n as i64));
+            }
+            let name = format!("{} (--runs {n})", c.file_name());
+            Campaign::from_text(&name, &doc.to_string()).map_err(|e| bad(e.to_string()))
+        }
+    }
+}
+
+/// `quadctl campaign FILE …`.
+pub fn campaign(o: Options) -> Result<(), Failure> {
+    let shard = o.shard.as_deref().map(Shard::parse).transpose().map_err(bad)?;
+    let c = load(&o.file, o.runs)?;
+    let dir = o
+        .out
+        .unwrap_or_else(|| Path::new("out").join(format!("campaign-{}", c.name())));
+    let state = State {
+        fingerprint: folder::fingerprint(&c).map_err(bad)?,
+        shard: shard.map_or("all".into(), |s| s.label()),
+    };
+    let runs_path = dir.join(RUNS);
+    let mut done = Vec::new();
+    let appender = if o.resume && runs_path.exists() {
+        match State::read(&dir).map_err(bad)? {
+            Some(s) if s == state => {}
+            Some(s) if s.fingerprint == state.fingerprint => {
+                return Err(bad(format!(
+                    "{}: this folder holds shard {} of the campaign, not {}",
+                    dir.display(),
+                    s.shard,
+                    state.shard
+                )))
+            }
+            _ => {
+                return Err(bad(format!(
+                    "{}: --resume: the folder holds another campaign (its {} differs from {}'s); \
+                     use another --out",
+                    dir.display(),
+                    folder::STATE,
+                    c.file_name()
+                )))
+            }
+        }
+        let read = folder::read_rows(&c, &runs_path).map_err(bad)?;
+        if read.cut {
+            eprintln!(
+                "quadctl: {}: the last line was cut (a killed run); its run is flown again",
+                runs_path.display()
+            );
+        }
+        done = read.rows;
+        Appender::open(&runs_path, read.complete_len).map_err(bad)?
+    } else {
+        if runs_path.exists() {
+            return Err(bad(format!(
+                "{}: the folder already holds runs; add --resume to continue them, or choose \
+                 another --out",
+                dir.display()
+            )));
+        }
+        std::fs::create_dir_all(&dir)
+            .map_err(|e| bad(format!("{}: cannot create: {e}", dir.display())))?;
+        state.write(&dir).map_err(bad)?;
+        Appender::create(&runs_path, &c.columns()).map_err(bad)?
+    };
+    let draws: Vec<u64> = (0..c.draw_count())
+        .filter(|&i| shard.is_none_or(|s| s.contains(i)))
+        .collect();
+    let have: BTreeSet<(u64, String, String)> = done
+        .iter()
+        .map(|r| (r.draw, r.base.clone(), r.controller.clone()))
+        .collect();
+    let tasks: Vec<(u64, usize, usize)> = c
+        .tasks(&draws)
+        .into_iter()
+        .filter(|&(d, b, k)| {
+            !have.contains(&(
+                d,
+                c.spec().bases[b].clone(),
+                c.spec().controllers[k].label.clone(),
+            ))
+        })
+        .collect();
+    let progress = progress::Progress::new(tasks.len() as u64, done.len() as u64);
+    let started = std::time::Instant::now();
+    let new_rows = c
+        .run_tasks(&tasks, o.jobs, &|row: &RunRow| {
+            appender.append(row);
+            progress.tick();
+        })
+        .map_err(|e| bad(e.to_string()))?;
+    progress.finish();
+    if let Some(e) = appender.error() {
+        return Err(bad(e));
+    }
+    let seconds = started.elapsed().as_secs_f64();
+    let mut rows = done;
+    rows.extend(new_rows);
+    c.sort_rows(&mut rows);
+    folder::write_sorted(&c, &runs_path, &rows).map_err(bad)?;
+    write_outputs(&c, &dir, &rows).map_err(bad)?;
+    if o.keep_traces > 0 {
+        keep_traces(&c, &dir, &rows, o.keep_traces).map_err(bad)?;
+    }
+    let diverged = rows.iter().filter(|r| !r.is_completed()).count();
+    println!(
+        "campaign {}: {} runs ({} flown now in {:.1} s, {:.1} runs/s), {} not completed; files in {}",
+        c.name(),
+        rows.len(),
+        tasks.len(),
+        seconds,
+        tasks.len() as f64 / seconds.max(1e-9),
+        diverged,
+        dir.display()
+    );
+    Ok(())
+}
+
+/// `summary.json`, `report.md`, `report.html`, `figures/`, `campaign.toml`.
+pub fn write_outputs(c: &Campaign, dir: &Path, rows: &[RunRow]) -> Result<(), String> {
+    let summary = Summary::from_rows(c, rows);
+    let write = |name: &str, text: String| {
+        let p = dir.join(name);
+        std::fs::write(&p, text).map_err(|e| format!("{}: cannot write: {e}", p.display()))
+    };
+    write(
+        "summary.json",
+        serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())? + "\n",
+    )?;
+    write(
+        "campaign.toml",
+        format!(
+            "# The campaign as run, every default written out: `quadctl campaign campaign.toml` repeats it.\n{}",
+            c.resolved_toml()?
+        ),
+    )?;
+    let figures_dir = dir.join("figures");
+    std::fs::create_dir_all(&figures_dir)
+        .map_err(|e| format!("{}: cannot create: {e}", figures_dir.display()))?;
+    let plots = figures::figures(c, rows, "");
+    for p in &plots {
+        crate::plot::render::write(p, &figures_dir).map_err(|e| format!("{e:#}"))?;
+    }
+    let doc = report::document(c, &summary, &plots);
+    write("report.md", doc.markdown())?;
+    write("report.html", doc.html(&figures_dir))?;
+    Ok(())
+}
+
+/// `traces/<base>-<controller>-draw<i>/`: the K worst draws per base and controller by
+/// position ISE (runs that did not complete first), flown again (a run repeats bit for bit)
+/// with their trace, metrics and scenario.
+fn keep_traces(c: &Campaign, dir: &Path, rows: &[RunRow], k: usize) -> Result<(), String> {
+    for (b, base) in c.spec().bases.iter().enumerate() {
+        for (ci, controller) in c.spec().controllers.iter().enumerate() {
+            let mut mine: Vec<&RunRow> = rows
+                .iter()
+                .filter(|r| &r.base == base && r.controller == controller.label)
+                .collect();
+            // Not completed first, then by position ISE, largest first; ties by draw.
+            mine.sort_by(|x, y| {
+                x.is_completed()
+                    .cmp(&y.is_completed())
+                    .then(y.position_ise().total_cmp(&x.position_ise()))
+                    .then(x.draw.cmp(&y.draw))
+            });
+            for r in mine.into_iter().take(k) {
+                let (s, run) = c.trace(r.draw, b, ci).map_err(|e| e.to_string())?;
+                let stem = std::path::Path::new(base)
+                    .file_stem()
+                    .map_or(base.clone(), |s| s.to_string_lossy().into_owned());
+                let out = dir
+                    .join("traces")
+                    .join(format!("{stem}-{}-draw{}", controller.label, r.draw));
+                let m = metrics::compute(&run.trace);
+                let times = metrics::control_time(&run.control_times);
+                output::write_run(&out, &s, &run, &m, &times).map_err(|e| format!("{e:#}"))?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// `quadctl campaign merge DIR... --out DIR`: the shard folders of one campaign into the
+/// folder a single run would have written.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), Failure> {
+    let first = dirs
+        .first()
+        .ok_or_else(|| bad("campaign merge: name at least one folder"))?;
+    let c = load(&first.join("campaign.toml").to_string_lossy(), None)?;
+    let fingerprint = folder::fingerprint(&c).map_err(bad)?;
+    let mut shards = BTreeSet::new();
+    let mut count = None;
+    let mut rows: Vec<RunRow> = Vec::new();
+    for d in dirs {
+        let state = State::read(d)
+            .map_err(bad)?
+            .ok_or_else(|| bad(format!("{}: no {} (not a campaign folder)", d.display(), folder::STATE)))?;
+        if state.fingerprint != fingerprint {
+            return Err(bad(format!(
+                "{}: a folder of another campaign than {}",
+                d.display(),
+                first.display()
+            )));
+        }
+        let shard = if state.shard == "all" {
+            Shard { index: 1, count: 1 }
+        } else {
+            Shard::parse(&state.shard).map_err(|e| bad(format!("{}: {e}", d.display())))?
+        };
+        if *count.get_or_insert(shard.count) != shard.count || !shards.insert(shard.index) {
+            return Err(bad(format!(
+                "{}: shard {} does not fit the others (each shard I/N of one N, once)",
+                d.display(),
+                state.shard
+            )));
+        }
+        let read = folder::read_rows(&c, &d.join(RUNS)).map_err(bad)?;
+        if read.cut {
+            return Err(bad(format!(
+                "{}: the last line is cut (a killed run): finish the shard with --resume first",
+                d.join(RUNS).display()
+            )));
+        }
+        rows.extend(read.rows);
+    }
+    let n = count.unwrap_or(1);
+    if shards.len() as u64 != n {
+        let missing: Vec<String> = (1..=n)
+            .filter(|i| !shards.contains(i))
+            .map(|i| format!("{i}/{n}"))
+            .collect();
+        return Err(bad(format!(
+            "campaign merge: shard(s) {} missing",
+            missing.join(", ")
+        )));
+    }
+    c.sort_rows(&mut rows);
+    let expected = c.draw_count() as usize * c.runs_per_draw();
+    let unique: BTreeSet<(u64, &str, &str)> = rows
+        .iter()
+        .map(|r| (r.draw, r.base.as_str(), r.controller.as_str()))
+        .collect();
+    if unique.len() != rows.len() || rows.len() != expected {
+        return Err(bad(format!(
+            "campaign merge: {} rows ({} distinct) where the campaign has {expected} runs: \
+             finish every shard with --resume first",
+            rows.len(),
+            unique.len()
+        )));
+    }
+    std::fs::create_dir_all(out)
+        .map_err(|e| bad(format!("{}: cannot create: {e}", out.display())))?;
+    State {
+        fingerprint,
+        shard: "all".into(),
+    }
+    .write(out)
+    .map_err(bad)?;
+    folder::write_sorted(&c, &out.join(RUNS), &rows).map_err(bad)?;
+    write_outputs(&c, out, &rows).map_err(bad)?;
+    println!(
+        "campaign {}: {} shard(s) merged, {} runs; files in {}",
+        c.name(),
+        n,
+        rows.len(),
+        out.display()
+    );
+    Ok(())
+}

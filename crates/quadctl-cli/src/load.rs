@@ -1,4 +1,5 @@
-//! Reading a scenario: the library's loader (`quadctl::scenario::load`), which the campaigns and
-//! the Python package share, so every front end accepts the same files with the same messages.
+//! Reading a scenario: the library's loader (`quadctl::scenario::load`, the `toml` feature),
+//! which the campaigns and the Python package share, so every front end accepts the same files
+//! with the same messages.
 
 pub use quadctl::scenario::load::{load, parse, LoadError as InputError, Source};

@@ -20,7 +20,7 @@ pub fn simulate(s: &Scenario) -> Result<RunOutput, Failure> {
 
 /// The default output folder of `run`.
 pub fn default_out(s: &Scenario) -> PathBuf {
-    Path::new("out").join(format!("{}-{}", s.name, s.controller.kind.name()))
+    Path::new("out").join(format!("{}-{}", s.name, s.controller.kind().name()))
 }
 
 fn output_failure(e: anyhow::Error) -> Failure {
@@ -38,7 +38,7 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
     let times = metrics::control_time(&run.control_times);
     output::write_run(&dir, s, &run, &m, &times).map_err(output_failure)?;
     if plot {
-        let label = s.controller.kind.name();
+        let label = s.controller.kind().name();
         let figures = plot::run_figures(
             &plot::FigureNames::plain(""),
             &format!("{} ({label})", s.name),
@@ -58,7 +58,7 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
     println!(
         "{} with {}: {}\n  ISE  x {}  y {}  z {}  φ {}  θ {}  ψ {}\n  IADU U1 {}  τφ {}  τθ {}  τψ {}\n  files in {}",
         s.name,
-        s.controller.kind.name(),
+        s.controller.kind().name(),
         run.termination,
         n(ise.x),
         n(ise.y),

@@ -9,6 +9,7 @@ use quadctl::control::backstepping::{
     BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
 use quadctl::control::esspc::{ConstraintSettings, Constraints};
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, CommandLimits, Esspc,
     EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionController,
@@ -61,11 +62,18 @@ fn controller_steps_allocate_nothing() {
         torque_saturated: [false; 3],
     };
 
-    let mut esspc = Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
+    let mut esspc = Esspc::new(
+        &v,
+        &EsspcTuning::default(),
+        &limits,
+        0.05,
+        IntegralAction::On,
+    )
+    .unwrap();
     // Unequal x and y tunings: two separate factorisations, also allocation-free.
     let mut tuning = EsspcTuning::default();
     tuning.xy.q[3] = 30.0;
-    let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, true, false).unwrap();
+    let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, IntegralAction::On).unwrap();
     // The constrained E-SSPC (S30–S32) with every kind of row, on limits tight enough that rows
     // are active at this measurement: the QP path allocates nothing either.
     let tight = CommandLimits {
@@ -79,20 +87,35 @@ fn controller_steps_allocate_nothing() {
         tilt_rate_max_s: Some(0.2),
         ..ConstraintSettings::default()
     };
-    let mut esspc_qp = Esspc::new(&v, &EsspcTuning::default(), &tight, 0.05, true, false)
-        .unwrap()
-        .with_constraints(&qp)
-        .unwrap();
-    let mut esspc_qp_split = Esspc::new(&v, &tuning, &tight, 0.05, true, false)
+    let mut esspc_qp = Esspc::new(
+        &v,
+        &EsspcTuning::default(),
+        &tight,
+        0.05,
+        IntegralAction::On,
+    )
+    .unwrap()
+    .with_constraints(&qp)
+    .unwrap();
+    let mut esspc_qp_split = Esspc::new(&v, &tuning, &tight, 0.05, IntegralAction::On)
         .unwrap()
         .with_constraints(&qp)
         .unwrap();
     let _ = esspc_qp.update(&m, &r);
     let _ = esspc_qp_split.update(&m, &r);
-    let mut hinf = HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, true).unwrap();
+    let mut hinf = HinfAttitude::new(
+        &v,
+        &HinfTuning::default(),
+        0.001,
+        IntegralAction::OnWithAntiWindup,
+    )
+    .unwrap();
     let gains = BacksteppingGains::default();
-    let mut bs_pos = BacksteppingPosition::new(&v, &gains, &limits, 0.05, true, true).unwrap();
-    let mut bs_att = BacksteppingAttitude::new(&v, &gains, 0.001, true, true).unwrap();
+    let mut bs_pos =
+        BacksteppingPosition::new(&v, &gains, &limits, 0.05, IntegralAction::OnWithAntiWindup)
+            .unwrap();
+    let mut bs_att =
+        BacksteppingAttitude::new(&v, &gains, 0.001, IntegralAction::OnWithAntiWindup).unwrap();
     let mut filter = AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap();
     let plant = Plant::new(PlantParams::new(&v, 1.0, 1.0, [2e-4, 4e-4, 3e-4]).unwrap());
     let state = PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot);

@@ -103,7 +103,8 @@ pub struct RunRow {
     pub controller: String,
     /// The drawn value of each varied key, in `[[vary]]` order.
     pub values: Vec<Value>,
-    /// `completed`, `diverged` or [`INVALID`].
+    /// `completed`, `diverged`, `controller_error` (the words of `metrics.json`) or
+    /// [`INVALID`].
     pub termination: String,
     /// Empty for a completed run; the divergence reason (`tilt`, `position`, `non_finite`, …),
     /// or for an invalid draw the key that was refused.
@@ -468,12 +469,12 @@ impl Campaign {
         let run = sim.run();
         let m = metrics::compute(&run.trace);
         row.metrics = metric_values(&m).into_iter().map(|(_, v)| v).collect();
+        row.termination = run.termination.kind().into();
         match &run.termination {
-            Termination::Completed => row.termination = "completed".into(),
-            Termination::Diverged { reason, .. } => {
-                row.termination = "diverged".into();
-                row.reason = reason.name().into();
-            }
+            Termination::Completed => {}
+            Termination::Diverged { reason, .. } => row.reason = reason.name().into(),
+            // The cause's first words (a controller error's message is free text).
+            Termination::ControllerError { cause, .. } => row.reason = cause.to_string(),
         }
         row
     }

@@ -1,5 +1,5 @@
 //! The built-in scenarios: the TOML files of the repository's `scenarios/`, embedded at build
-//! time (the `serde` feature).
+//! time (the `toml` feature).
 
 /// (name, file text) of every built-in scenario.
 pub const BUILTIN: &[(&str, &str)] = &[

@@ -1,10 +1,18 @@
-//! Reading a scenario (the `serde` feature): a built-in name or a TOML file, `KEY=VALUE`
+//! Reading a scenario (the `toml` feature): a built-in name or a TOML file, `KEY=VALUE`
 //! overrides (the command line's `--set`: dotted keys, `[i]` or `.i` indices), typed
 //! deserialisation with the dotted path of any bad key, then the library's validation.
 //!
 //! Every failure is a [`LoadError`] whose message names the source, the key and the rule;
 //! nothing here panics on any input. The command line, the campaigns and the Python package
 //! all read scenarios through [`load`], so they accept the same files with the same messages.
+//!
+//! ```
+//! use quadctl::scenario::load::load;
+//! let s = load("circle", &["plant.mass_scale=1.3".to_string()]).unwrap();
+//! assert_eq!(s.plant.mass_scale, 1.3);
+//! let e = load("circle", &["path.start_m=[0, 0, 1]".to_string()]).unwrap_err();
+//! assert!(e.message.contains("`start_m` is not a key of a path of kind \"circle\""));
+//! ```
 
 use super::builtin;
 use super::Scenario;
@@ -44,9 +52,6 @@ pub struct Source {
 }
 
 /// Finds `spec`: a built-in scenario name, or a path to a TOML file.
-///
-/// # Errors
-/// No such built-in or file, a file that cannot be read, not UTF-8, or too large.
 pub fn read_source(spec: &str) -> Result<Source, LoadError> {
     let looks_like_path = spec.contains('/') || spec.contains('\\') || spec.ends_with(".toml");
     if !looks_like_path {
@@ -249,10 +254,11 @@ fn key_of(path: &serde_path_to_error::Path) -> String {
     out
 }
 
-/// Loads, overrides (`sets`: `KEY=VALUE` each), deserialises and validates a scenario.
+/// Loads `spec` (a built-in name or a file), applies the `KEY=VALUE` assignments `sets`,
+/// deserialises and validates the scenario.
 ///
 /// # Errors
-/// A [`LoadError`] naming the source, the key and the rule.
+/// The first problem, naming the source, the key (and the `--set` that wrote it) and the rule.
 pub fn load(spec: &str, sets: &[String]) -> Result<Scenario, LoadError> {
     let source = read_source(spec)?;
     parse(&source, sets)
@@ -289,22 +295,10 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
     };
     let document = toml::Value::Table(doc);
     let scenario: Scenario = serde_path_to_error::deserialize(document.clone()).map_err(|e| {
-        let mut key = key_of(e.path());
-        // toml's own message; its "in `…`" suffix is dropped, the path above is exact.
-        let mut rule = e.inner().message().trim_end().to_string();
-        if let Some(field) = rule
-            .strip_prefix("missing field `")
-            .and_then(|r| r.strip_suffix('`'))
-        {
-            key = join(&key, field);
-            rule = "is required".to_string();
-        } else if rule.contains("expected string only") {
-            // A word was expected (an enum such as `kind`): say which words.
-            rule = match enum_words(&document, &key) {
-                Some(words) => format!("must be one of the words {words} (a quoted string)"),
-                None => "must be a word (a quoted string)".to_string(),
-            };
-        }
+        let key = key_of(e.path());
+        // The deserialiser's own message (the library's word enums and tagged tables word it);
+        // toml's "in `…`" suffix is dropped, the path above is exact.
+        let rule = e.inner().message().trim_end().to_string();
         if key.is_empty() {
             error(name, rule)
         } else {
@@ -325,6 +319,24 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
         .build()
         .map_err(|e| with_set(&e.key, e.to_string()))?;
     Ok(scenario)
+}
+
+impl Scenario {
+    /// This scenario with the `KEY=VALUE` assignments `sets` applied, in the spelling of the
+    /// scenario file and the command line's `--set` (`plant.mass_scale=1.3`,
+    /// `disturbance[0].value=2.0`), then validated. A typed scenario holds every key of its
+    /// tables' kinds, so a `kind` is switched on the typed value
+    /// ([`super::ControllerConfig::set_kind`]), not by a key (that is refused, naming the keys of
+    /// the old kind).
+    ///
+    /// # Errors
+    /// As [`load`]; the source is named after the scenario.
+    pub fn with_values(&self, sets: &[String]) -> Result<Scenario, LoadError> {
+        let name = format!("{} (edited)", self.name);
+        let text = toml::to_string(self)
+            .map_err(|e| error(&name, format!("cannot write the scenario as TOML: {e}")))?;
+        parse(&Source { name, text }, sets)
+    }
 }
 
 /// `parent.child`, or `child` at the top.
@@ -357,24 +369,6 @@ fn table_shape_mismatch(
     }
 }
 
-/// The words an enum key accepts, found by asking serde with a word that is none of them.
-fn enum_words(document: &toml::Value, key: &str) -> Option<String> {
-    let path = parse_key_path(key)?;
-    let mut probe = document.clone();
-    let mut here = &mut probe;
-    for seg in &path {
-        here = match seg {
-            Segment::Key(k) => here.as_table_mut()?.get_mut(k)?,
-            Segment::Index(i) => here.as_array_mut()?.get_mut(*i)?,
-        };
-    }
-    *here = toml::Value::String("\u{1}".into());
-    let e = serde_path_to_error::deserialize::<_, Scenario>(probe).err()?;
-    let message = e.inner().message().to_string();
-    let words = message.split_once("expected ")?.1.trim().to_string();
-    Some(words.trim_start_matches("one of ").to_string())
-}
-
 /// `disturbance.0.value` and `disturbance[0].value` as the latter.
 fn normalise(key: &str) -> String {
     match parse_key_path(key.trim()) {
@@ -400,6 +394,49 @@ fn normalise(key: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn with_values_edits_a_typed_scenario_as_set_would() {
+        let sets = [
+            "controller.integral_action=false".to_string(),
+            "plant.mass_scale=1.3".into(),
+        ];
+        let s = load("circle", &[]).unwrap();
+        let edited = s.with_values(&sets).unwrap();
+        assert!(!edited.controller.integral_action);
+        assert_eq!(edited.plant.mass_scale, 1.3);
+        assert_eq!(edited, load("circle", &sets).unwrap());
+        let e = s.with_values(&["plant.mass_scale=-1".into()]).unwrap_err();
+        assert!(
+            e.message.starts_with("plant.mass_scale: must be > 0"),
+            "{e}"
+        );
+        // A typed scenario holds every key of its kinds: switching a kind by a key is refused,
+        // naming the keys of the old kind (switch the typed value: `ControllerConfig::set_kind`).
+        let e = s
+            .with_values(&["controller.kind=backstepping".into()])
+            .unwrap_err();
+        assert!(
+            e.message
+                .contains("`esspc` is not a key of a controller of kind"),
+            "{e}"
+        );
+        let mut b = s.clone();
+        b.controller
+            .set_kind(super::super::ControllerKind::Backstepping);
+        assert_eq!(
+            b.with_values(&sets).unwrap(),
+            load(
+                "circle",
+                &[
+                    sets[0].clone(),
+                    sets[1].clone(),
+                    "controller.kind=backstepping".into()
+                ]
+            )
+            .unwrap()
+        );
+    }
 
     #[test]
     fn key_paths_parse_with_both_index_spellings() {

@@ -105,7 +105,8 @@ pub fn write_number(out: &mut String, x: f64) {
     }
 }
 
-/// Writes `trace.csv`: every `log_every`-th row and always the last.
+/// Writes `trace.csv`: the rows whose step is a multiple of `log_every` and always the last (so
+/// rows already thinned by `quadctl::sim::ThinnedRows` are written as they are).
 pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64) -> Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
@@ -114,7 +115,7 @@ pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64) -> Result<()>
     let mut fields: Vec<String> = vec![String::with_capacity(24); TRACE_COLUMNS.len()];
     let last = rows.len().saturating_sub(1);
     for (i, r) in rows.iter().enumerate() {
-        if i % log_every.max(1) as usize != 0 && i != last {
+        if !r.step.is_multiple_of(log_every.max(1)) && i != last {
             continue;
         }
         for (field, v) in fields.iter_mut().zip(row_values(r)) {

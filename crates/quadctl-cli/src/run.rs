@@ -5,7 +5,8 @@ use crate::plot;
 use crate::Failure;
 use quadctl::metrics;
 use quadctl::scenario::Scenario;
-use quadctl::sim::{RunOutput, Termination};
+use quadctl::metrics::{Metrics, MetricsAccumulator};
+use quadctl::sim::{RunOutput, Termination, ThinnedRows, Trace};
 use std::path::{Path, PathBuf};
 
 /// Builds and runs a validated scenario (building cannot fail after `load::load`, which has
@@ -16,6 +17,34 @@ pub fn simulate(s: &Scenario) -> Result<RunOutput, Failure> {
         message: format!("{}: {e}", s.name),
     })?;
     Ok(sim.run())
+}
+
+/// Runs a validated scenario keeping only the rows `trace.csv` will hold (every
+/// `simulation.log_every`-th step and the last), the metrics accumulated online from every row:
+/// memory grows with the rows written, not with the duration. The metrics are those of the
+/// whole trace, bit for bit.
+pub fn simulate_thinned(s: &Scenario) -> Result<(RunOutput, Metrics), Failure> {
+    let mut sim = s.build().map_err(|e| Failure {
+        code: 2,
+        message: format!("{}: {e}", s.name),
+    })?;
+    let h = sim.timing.plant_step();
+    let mut sink = (
+        MetricsAccumulator::new(h),
+        ThinnedRows::new(s.simulation.log_every, sim.timing.steps),
+    );
+    let end = sim.run_with(&mut sink);
+    let (acc, rows) = sink;
+    let run = RunOutput {
+        trace: Trace {
+            rows: rows.into_rows(),
+            plant_step: h,
+        },
+        termination: end.termination,
+        control_times: end.control_times,
+        timing: end.timing,
+    };
+    Ok((run, acc.finish()))
 }
 
 /// The default output folder of `run`.
@@ -33,8 +62,7 @@ fn output_failure(e: anyhow::Error) -> Failure {
 /// `quadctl run`.
 pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(), Failure> {
     let dir = out.unwrap_or_else(|| default_out(s));
-    let run = simulate(s)?;
-    let m = metrics::compute(&run.trace);
+    let (run, m) = simulate_thinned(s)?;
     let times = metrics::control_time(&run.control_times);
     output::write_run(&dir, s, &run, &m, &times).map_err(output_failure)?;
     if plot {

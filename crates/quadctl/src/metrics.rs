@@ -17,7 +17,7 @@
 //!
 //! [`control_time`] gives the median and 99th percentile of one position / attitude update [µs].
 
-use crate::sim::{ControlTimes, Trace, TraceRow};
+use crate::sim::{ControlTimes, RowSink, Trace, TraceRow};
 
 pub use crate::analysis::usable_rows;
 
@@ -337,5 +337,13 @@ impl MetricsAccumulator {
             m.tilt_limit_fraction = self.tilt_limited as f64 / self.position_updates as f64;
         }
         m
+    }
+}
+
+/// The accumulator as the simulator's row sink: a run that keeps no trace
+/// (`Simulation::run_with`).
+impl RowSink for MetricsAccumulator {
+    fn push(&mut self, row: &TraceRow) {
+        MetricsAccumulator::push(self, row);
     }
 }

@@ -17,7 +17,7 @@ use super::builtin;
 use super::draws::Draw;
 use super::spec::{CampaignFile, CampaignSpec, SpecError};
 use super::value::Value;
-use crate::metrics::{self, Metrics};
+use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::scenario::load::{self, LoadError, Source};
 use crate::scenario::Scenario;
 use crate::sim::{RunOutput, Termination};
@@ -466,8 +466,10 @@ impl Campaign {
                 return row;
             }
         };
-        let run = sim.run();
-        let m = metrics::compute(&run.trace);
+        // No trace: the metrics accumulated online (docs/campaign.md §3).
+        let mut acc = MetricsAccumulator::new(sim.timing.plant_step());
+        let run = sim.run_with(&mut acc);
+        let m = acc.finish();
         row.metrics = metric_values(&m).into_iter().map(|(_, v)| v).collect();
         row.termination = run.termination.kind().into();
         match &run.termination {

@@ -1,12 +1,15 @@
 //! The simulator: the multi-rate loop ([`runner`]), its rates ([`timing`]), how a run ends
-//! ([`termination`]) and what it records ([`trace`]).
+//! ([`termination`]) and what it records ([`trace`]; [`sink`]: where the rows go as they are
+//! produced, so that a run need not keep its trace).
 
 pub mod runner;
+pub mod sink;
 pub mod termination;
 pub mod timing;
 pub mod trace;
 
-pub use runner::{ControlTimes, RunOutput, Simulation, ATTITUDE_TIMING_EVERY};
+pub use runner::{ControlTimes, RunEnd, RunOutput, Simulation, ATTITUDE_TIMING_EVERY};
+pub use sink::{RowSink, ThinnedRows};
 pub use termination::{DivergenceReason, Termination, ValidityLimits};
 pub use timing::Timing;
 pub use trace::{Trace, TraceRow};

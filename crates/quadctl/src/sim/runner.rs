@@ -14,6 +14,7 @@
 
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
+use super::sink::RowSink;
 use super::trace::{Trace, TraceRow};
 use crate::control::{AttitudeReference, Controller, PositionCommand};
 use crate::error::ControlError;
@@ -75,6 +76,17 @@ pub struct RunOutput {
     pub timing: Timing,
 }
 
+/// How a run without a kept trace ended ([`Simulation::run_with`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunEnd {
+    /// How it ended.
+    pub termination: Termination,
+    /// Measured controller update times (empty if not measured).
+    pub control_times: ControlTimes,
+    /// The rates the run used.
+    pub timing: Timing,
+}
+
 /// The commands in force.
 #[derive(Clone, Copy)]
 struct Held {
@@ -88,13 +100,30 @@ impl Simulation {
     /// Runs the scenario from its initial state (controllers reset). Repeating a run gives a
     /// bit-identical trace.
     pub fn run(&mut self) -> RunOutput {
-        let timing = self.timing;
-        let h = timing.plant_step();
-        let n = timing.steps;
         // Reserve the whole trace up front so the loop never reallocates; if the allocator
         // refuses (a very long run), grow as needed instead of aborting.
         let mut rows = Vec::new();
-        let _ = rows.try_reserve_exact(n as usize + 1);
+        let _ = rows.try_reserve_exact(self.timing.steps as usize + 1);
+        let end = self.run_with(&mut rows);
+        RunOutput {
+            trace: Trace {
+                rows,
+                plant_step: self.timing.plant_step(),
+            },
+            termination: end.termination,
+            control_times: end.control_times,
+            timing: end.timing,
+        }
+    }
+
+    /// Runs the scenario as [`Simulation::run`] does, handing each row to `sink` as it is
+    /// produced instead of keeping a trace (rows k = 0 … N, or up to the first bad row): with
+    /// a [`crate::metrics::MetricsAccumulator`] as the sink a run holds no trace at all. The
+    /// rows are those of [`Simulation::run`], bit for bit.
+    pub fn run_with(&mut self, sink: &mut impl RowSink) -> RunEnd {
+        let timing = self.timing;
+        let h = timing.plant_step();
+        let n = timing.steps;
         let mut times = ControlTimes::default();
         if self.measure_control_time {
             times
@@ -123,8 +152,8 @@ impl Simulation {
         };
         let mut sample = self.path.sample(0.0);
         if let Some((reason, detail)) = self.check(&state, &m, &sample) {
-            rows.push(row(0, 0.0, &state, m.eta, &sample, &held, false));
-            return self.finish(rows, times, diverged(reason, 0.0, detail));
+            sink.push(&row(0, 0.0, &state, m.eta, &sample, &held, false));
+            return self.finish(times, diverged(reason, 0.0, detail));
         }
 
         for k in 0..n {
@@ -179,9 +208,9 @@ impl Simulation {
                     .actuator
                     .apply(&trig, held.position.thrust, &held.torque);
             }
-            rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
+            sink.push(&row(k, t, &state, m.eta, &sample, &held, position_update));
             if let Some(cause) = failure {
-                return self.finish(rows, times, Termination::ControllerError { t, cause });
+                return self.finish(times, Termination::ControllerError { t, cause });
             }
             if !finite {
                 let detail = format!(
@@ -191,7 +220,6 @@ impl Simulation {
                     held.torque.as_slice()
                 );
                 return self.finish(
-                    rows,
                     times,
                     diverged(DivergenceReason::NonFinite, t, detail),
                 );
@@ -204,28 +232,19 @@ impl Simulation {
             (m, trig) = state.measure_with_trig();
             if let Some((reason, detail)) = self.check(&state, &m, &sample) {
                 held.reference = self.controller.attitude_reference();
-                rows.push(row(k + 1, t_next, &state, m.eta, &sample, &held, false));
-                return self.finish(rows, times, diverged(reason, t_next, detail));
+                sink.push(&row(k + 1, t_next, &state, m.eta, &sample, &held, false));
+                return self.finish(times, diverged(reason, t_next, detail));
             }
         }
         // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
         // the commands held from step N − 1; no controller runs at T.
         held.reference = self.controller.attitude_reference();
-        rows.push(row(n, timing.time(n), &state, m.eta, &sample, &held, false));
-        self.finish(rows, times, Termination::Completed)
+        sink.push(&row(n, timing.time(n), &state, m.eta, &sample, &held, false));
+        self.finish(times, Termination::Completed)
     }
 
-    fn finish(
-        &self,
-        rows: Vec<TraceRow>,
-        control_times: ControlTimes,
-        termination: Termination,
-    ) -> RunOutput {
-        RunOutput {
-            trace: Trace {
-                rows,
-                plant_step: self.timing.plant_step(),
-            },
+    fn finish(&self, control_times: ControlTimes, termination: Termination) -> RunEnd {
+        RunEnd {
             termination,
             control_times,
             timing: self.timing,

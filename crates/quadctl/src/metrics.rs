@@ -216,6 +216,15 @@ impl TrailingMax {
     }
 }
 
+/// What the accumulator keeps of the last row used.
+#[derive(Debug, Clone, Copy)]
+struct Previous {
+    t: f64,
+    e: [f64; 6],
+    u: [f64; 4],
+    actuator_saturated: bool,
+}
+
 /// The metrics of a run accumulated row by row (`docs/metrics.md`), so that a run need not keep
 /// its trace: [`compute`] is this fed every row of a trace, and the simulator can feed it as it
 /// steps. Rows must come in time order; from the first non-finite row on, rows are ignored (the
@@ -223,7 +232,7 @@ impl TrailingMax {
 #[derive(Debug, Clone)]
 pub struct MetricsAccumulator {
     first_t: Option<f64>,
-    last: Option<TraceRow>,
+    last: Option<Previous>,
     /// A non-finite row was pushed: the rows after it are not used.
     cut: bool,
     rows: u64,
@@ -272,10 +281,10 @@ impl MetricsAccumulator {
             return;
         }
         let e = errors(row);
+        let u = inputs(row);
         if let Some(prev) = &self.last {
             let dt = row.t - prev.t;
-            let prev_e = errors(prev);
-            let (u, prev_u) = (inputs(row), inputs(prev));
+            let (prev_e, prev_u) = (prev.e, prev.u);
             for i in 0..6 {
                 self.ise[i] += 0.5 * dt * (prev_e[i] * prev_e[i] + e[i] * e[i]);
                 self.iae[i] += 0.5 * dt * (prev_e[i].abs() + e[i].abs());
@@ -292,7 +301,12 @@ impl MetricsAccumulator {
         self.position_updates += u64::from(row.position_update);
         self.thrust_limited += u64::from(row.thrust_limited);
         self.tilt_limited += u64::from(row.tilt_limited);
-        self.last = Some(*row);
+        self.last = Some(Previous {
+            t: row.t,
+            e,
+            u,
+            actuator_saturated: row.actuator_saturated,
+        });
     }
 
     /// The metrics of the rows pushed so far.

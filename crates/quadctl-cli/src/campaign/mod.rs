@@ -79,21 +79,52 @@ pub struct Options {
 
 /// Loads a campaign, with `runs` overriding `campaign.runs` if given.
 pub fn load(file: &str, runs: Option<u64>) -> Result<Campaign, Failure> {
+    load_with(file, runs, &[])
+}
+
+/// A `--set` value: TOML, or a bare word as a string (as the scenario loader reads it).
+fn set_value(raw: &str) -> toml::Value {
+    format!("v = {raw}")
+        .parse::<toml::Table>()
+        .ok()
+        .and_then(|mut t| t.remove("v"))
+        .unwrap_or_else(|| toml::Value::String(raw.to_string()))
+}
+
+/// Loads a campaign with `runs` overriding `campaign.runs` and each `KEY=VALUE` of `sets` added
+/// to `campaign.set` (a key the campaign varies is refused, naming it).
+pub fn load_with(file: &str, runs: Option<u64>, sets: &[String]) -> Result<Campaign, Failure> {
     let c = Campaign::load(file).map_err(|e| bad(e.to_string()))?;
-    match runs {
-        None => Ok(c),
-        Some(n) => {
-            let mut doc: toml::Table = c
-                .text()
-                .parse()
-                .map_err(|e| bad(format!("{}: {e}", c.file_name())))?;
-            if let Some(t) = doc.get_mut("campaign").and_then(|v| v.as_table_mut()) {
-                t.insert("runs".into(), toml::Value::Integer(n as i64));
-            }
-            let name = format!("{} (--runs {n})", c.file_name());
-            Campaign::from_text(&name, &doc.to_string()).map_err(|e| bad(e.to_string()))
-        }
+    if runs.is_none() && sets.is_empty() {
+        return Ok(c);
     }
+    let mut doc: toml::Table = c
+        .text()
+        .parse()
+        .map_err(|e| bad(format!("{}: {e}", c.file_name())))?;
+    let table = doc
+        .get_mut("campaign")
+        .and_then(|v| v.as_table_mut())
+        .ok_or_else(|| bad(format!("{}: no [campaign] table", c.file_name())))?;
+    let mut name = c.file_name().to_string();
+    if let Some(n) = runs {
+        let n = i64::try_from(n).map_err(|_| bad(format!("--runs {n}: too large")))?;
+        table.insert("runs".into(), toml::Value::Integer(n));
+        name.push_str(&format!(" --runs {n}"));
+    }
+    for s in sets {
+        let (k, v) = s
+            .split_once('=')
+            .ok_or_else(|| bad(format!("--set {s}: expected KEY=VALUE")))?;
+        let set = table
+            .entry("set")
+            .or_insert_with(|| toml::Value::Table(toml::Table::new()));
+        if let Some(t) = set.as_table_mut() {
+            t.insert(k.trim().to_string(), set_value(v.trim()));
+        }
+        name.push_str(&format!(" --set {s}"));
+    }
+    Campaign::from_text(&name, &doc.to_string()).map_err(|e| bad(e.to_string()))
 }
 
 /// `quadctl campaign FILE …`.
@@ -103,14 +134,27 @@ pub fn campaign(o: Options) -> Result<(), Failure> {
     let dir = o
         .out
         .unwrap_or_else(|| Path::new("out").join(format!("campaign-{}", c.name())));
+    execute(&c, &dir, shard, o.resume, o.jobs, o.keep_traces).map(|_| ())
+}
+
+/// Runs campaign `c` (the draws of `shard`, or all) into `dir`, resuming what `dir` holds if
+/// `resume`, then writes the outputs; returns every row of the folder, sorted.
+pub fn execute(
+    c: &Campaign,
+    dir: &Path,
+    shard: Option<Shard>,
+    resume: bool,
+    jobs: usize,
+    keep: usize,
+) -> Result<Vec<RunRow>, Failure> {
     let state = State {
-        fingerprint: folder::fingerprint(&c).map_err(bad)?,
+        fingerprint: folder::fingerprint(c).map_err(bad)?,
         shard: shard.map_or("all".into(), |s| s.label()),
     };
     let runs_path = dir.join(RUNS);
     let mut done = Vec::new();
-    let appender = if o.resume && runs_path.exists() {
-        match State::read(&dir).map_err(bad)? {
+    let appender = if resume && runs_path.exists() {
+        match State::read(dir).map_err(bad)? {
             Some(s) if s == state => {}
             Some(s) if s.fingerprint == state.fingerprint => {
                 return Err(bad(format!(
@@ -130,7 +174,7 @@ pub fn campaign(o: Options) -> Result<(), Failure> {
                 )))
             }
         }
-        let read = folder::read_rows(&c, &runs_path).map_err(bad)?;
+        let read = folder::read_rows(c, &runs_path).map_err(bad)?;
         if read.cut {
             eprintln!(
                 "quadctl: {}: the last line was cut (a killed run); its run is flown again",
@@ -147,9 +191,9 @@ pub fn campaign(o: Options) -> Result<(), Failure> {
                 dir.display()
             )));
         }
-        std::fs::create_dir_all(&dir)
+        std::fs::create_dir_all(dir)
             .map_err(|e| bad(format!("{}: cannot create: {e}", dir.display())))?;
-        state.write(&dir).map_err(bad)?;
+        state.write(dir).map_err(bad)?;
         Appender::create(&runs_path, &c.columns()).map_err(bad)?
     };
     let draws: Vec<u64> = (0..c.draw_count())
@@ -173,7 +217,7 @@ pub fn campaign(o: Options) -> Result<(), Failure> {
     let progress = progress::Progress::new(tasks.len() as u64, done.len() as u64);
     let started = std::time::Instant::now();
     let new_rows = c
-        .run_tasks(&tasks, o.jobs, &|row: &RunRow| {
+        .run_tasks(&tasks, jobs, &|row: &RunRow| {
             appender.append(row);
             progress.tick();
         })
@@ -186,10 +230,10 @@ pub fn campaign(o: Options) -> Result<(), Failure> {
     let mut rows = done;
     rows.extend(new_rows);
     c.sort_rows(&mut rows);
-    folder::write_sorted(&c, &runs_path, &rows).map_err(bad)?;
-    write_outputs(&c, &dir, &rows).map_err(bad)?;
-    if o.keep_traces > 0 {
-        keep_traces(&c, &dir, &rows, o.keep_traces).map_err(bad)?;
+    folder::write_sorted(c, &runs_path, &rows).map_err(bad)?;
+    write_outputs(c, dir, &rows).map_err(bad)?;
+    if keep > 0 {
+        keep_traces(c, dir, &rows, keep).map_err(bad)?;
     }
     let diverged = rows.iter().filter(|r| !r.is_completed()).count();
     println!(
@@ -202,7 +246,7 @@ pub fn campaign(o: Options) -> Result<(), Failure> {
         diverged,
         dir.display()
     );
-    Ok(())
+    Ok(rows)
 }
 
 /// `summary.json`, `report.md`, `report.html`, `figures/`, `campaign.toml`.

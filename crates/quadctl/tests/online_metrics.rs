@@ -125,3 +125,34 @@ fn a_cut_trace_uses_the_rows_before_its_first_non_finite_row() {
     // The cut changes the answer (the test can fail): the rows after the NaN are not used.
     assert_ne!(accumulated(&cut).ise.x, accumulated(&trace).ise.x);
 }
+
+#[test]
+fn a_run_without_a_trace_gives_the_metrics_and_rows_of_the_run_with_one() {
+    use quadctl::sim::ThinnedRows;
+    for name in ["circle", "stretches"] {
+        let mut s = common::builtin(name);
+        s.duration_s = 8.0;
+        let mut sim = s.build().unwrap();
+        let full = sim.run();
+        let mut sink = (
+            MetricsAccumulator::new(sim.timing.plant_step()),
+            ThinnedRows::new(100, sim.timing.steps),
+        );
+        let end = sim.run_with(&mut sink);
+        assert_eq!(end.termination, full.termination);
+        let (acc, thinned) = sink;
+        let (online, batch_m) = (acc.finish(), batch(&full.trace));
+        assert_close(&online, &batch_m, name);
+        assert_eq!(online, compute(&full.trace), "{name}: not bit-identical");
+        let rows = thinned.into_rows();
+        let expected: Vec<TraceRow> = full
+            .trace
+            .rows
+            .iter()
+            .enumerate()
+            .filter(|(i, r)| r.step % 100 == 0 || *i + 1 == full.trace.rows.len())
+            .map(|(_, r)| *r)
+            .collect();
+        assert_eq!(rows, expected, "{name}: thinned rows");
+    }
+}

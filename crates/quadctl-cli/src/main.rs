@@ -70,6 +70,9 @@ enum Command {
         /// Overrides applied to every run of the grid (e.g. --set duration_s=10 for a quick look).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
+        /// Draws of the section "Beyond the paper" (the built-in campaign paper-mc; 0 leaves it out).
+        #[arg(long, value_name = "N", default_value_t = report::campaign::DEFAULT_RUNS)]
+        mc_runs: u64,
     },
     /// Run a Monte Carlo campaign (runs.csv, summary.json, report, figures), or merge shards.
     Campaign(CampaignArgs),
@@ -117,6 +120,9 @@ struct CampaignArgs {
     /// Fly only the first N draws (overrides campaign.runs).
     #[arg(long, value_name = "N")]
     runs: Option<u64>,
+    /// Add a fixed override to campaign.set, e.g. --set duration_s=10.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
 }
 
 #[derive(Subcommand)]
@@ -172,7 +178,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
             let s = load::load(&scenario, &sets)?;
             run::run_and_write(&s, out, plot)
         }
-        Command::Paper { out, sets } => paper::paper(out, &sets),
+        Command::Paper { out, sets, mc_runs } => paper::paper(out, &sets, mc_runs),
         Command::Campaign(a) => match (a.action, a.file) {
             (Some(CampaignAction::Merge { dirs, out }), _) => campaign::merge(&dirs, &out),
             (None, Some(file)) => campaign::campaign(campaign::Options {
@@ -183,6 +189,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
                 resume: a.resume,
                 keep_traces: a.keep_traces,
                 runs: a.runs,
+                sets: a.sets,
             }),
             (None, None) => Err(Failure {
                 code: 2,

@@ -60,7 +60,7 @@ impl Progress {
 }
 
 /// `quadctl paper`.
-pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
+pub fn paper(out: Option<PathBuf>, sets: &[String], mc_runs: u64) -> Result<(), Failure> {
     let started = Instant::now();
     let dir = out.unwrap_or_else(|| Path::new("out").join("paper"));
     let grid = grid::grid();
@@ -161,12 +161,18 @@ pub fn paper(out: Option<PathBuf>, sets: &[String]) -> Result<(), Failure> {
 
     let command = std::iter::once("quadctl paper".to_string())
         .chain(sets.iter().map(|s| format!("--set {s}")))
+        .chain((mc_runs != report::campaign::DEFAULT_RUNS).then(|| format!("--mc-runs {mc_runs}")))
         .collect::<Vec<_>>()
         .join(" ");
+    let monte_carlo = match mc_runs {
+        0 => Vec::new(),
+        n => report::campaign::section(&dir, n, sets)?,
+    };
     let results = report::Results {
         runs: &finished,
         figures: &captions,
         command,
+        monte_carlo,
     };
     report::write(&dir, &results).map_err(failure)?;
     tick("report".into());

@@ -75,6 +75,8 @@ pub struct Options {
     pub keep_traces: usize,
     /// `--runs N`: fly only the first N draws (a quick look; the folder is another campaign's).
     pub runs: Option<u64>,
+    /// `--set KEY=VALUE`: added to `campaign.set`.
+    pub sets: Vec<String>,
 }
 
 /// Loads a campaign, with `runs` overriding `campaign.runs` if given.
@@ -130,7 +132,7 @@ pub fn load_with(file: &str, runs: Option<u64>, sets: &[String]) -> Result<Campa
 /// `quadctl campaign FILE …`.
 pub fn campaign(o: Options) -> Result<(), Failure> {
     let shard = o.shard.as_deref().map(Shard::parse).transpose().map_err(bad)?;
-    let c = load(&o.file, o.runs)?;
+    let c = load_with(&o.file, o.runs, &o.sets)?;
     let dir = o
         .out
         .unwrap_or_else(|| Path::new("out").join(format!("campaign-{}", c.name())));

@@ -217,6 +217,7 @@ impl Results<'_> {
                 .into(),
         ));
 
+        d.blocks.extend(self.monte_carlo.iter().cloned());
         d.push(Block::Heading(1, "Figures".into()));
         for (stem, caption) in self.figures {
             d.push(Block::Figure {

@@ -8,6 +8,7 @@
 //! (`summary.json`) and [`format`] (how numbers are written). The report reads the results of
 //! [`crate::grid`] and imports nothing of `paper` or `run`.
 
+pub mod campaign;
 pub mod claims;
 pub mod doc;
 pub mod document;
@@ -27,6 +28,8 @@ pub struct Results<'a> {
     pub figures: &'a [(String, String)],
     /// The command line that produced them.
     pub command: String,
+    /// The section "Beyond the paper: N draws" ([`campaign::section`]; empty to leave it out).
+    pub monte_carlo: Vec<doc::Block>,
 }
 
 impl Results<'_> {

@@ -172,22 +172,21 @@ impl RunRow {
     }
 }
 
-/// One (base, controller) pair: the base's text and the overrides of the campaign and of the
-/// controller.
+/// One (base, controller) pair: the base with the campaign's and the controller's `set` applied,
+/// as a resolved scenario file (every default written out, so that a varied key can name an
+/// element of an array the base file leaves at its default, `plant.cross_inertia_kg_m2[0]`).
 #[derive(Debug, Clone)]
 struct Template {
     /// The base's name in messages (`circle (built-in)` or the path).
     name: String,
-    /// The base's TOML text.
+    /// The resolved scenario's TOML text.
     text: String,
-    sets: Vec<String>,
 }
 
 impl Template {
-    /// The base with `extra` assignments after the template's, loaded and validated.
-    fn load(&self, extra: impl IntoIterator<Item = String>) -> Result<Scenario, LoadError> {
-        let mut sets = self.sets.clone();
-        sets.extend(extra);
+    /// The template with `sets` (`KEY=VALUE`) applied, loaded and validated.
+    fn load(&self, sets: impl IntoIterator<Item = String>) -> Result<Scenario, LoadError> {
+        let sets: Vec<String> = sets.into_iter().collect();
         let source = Source {
             name: self.name.clone(),
             text: self.text.clone(),
@@ -284,13 +283,17 @@ impl Campaign {
                     .chain(&c.set)
                     .map(|(k, v)| assignment(k, v))
                     .collect();
-                let t = Template {
+                let scenario = load::parse(&source, &sets).map_err(scenario_error)?;
+                let text = toml::to_string(&scenario.resolved()).map_err(|e| {
+                    scenario_error(LoadError {
+                        source: source.name.clone(),
+                        message: format!("cannot write the scenario as TOML: {e}"),
+                    })
+                })?;
+                row.push(Template {
                     name: source.name.clone(),
-                    text: source.text.clone(),
-                    sets,
-                };
-                t.load([]).map_err(scenario_error)?;
-                row.push(t);
+                    text,
+                });
             }
             templates.push(row);
         }

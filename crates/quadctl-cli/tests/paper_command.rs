@@ -38,8 +38,13 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "duration_s=6.0",
         "--set",
         "simulation.log_every=50",
+        "--mc-runs",
+        "3",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // The section "Beyond the paper": paper-mc, 3 draws × 2 paths × 2 controllers.
+    let mc = std::fs::read_to_string(out.join("monte-carlo").join("runs.csv")).unwrap();
+    assert_eq!(mc.lines().count(), 1 + 3 * 2 * 2);
     // Progress goes to stderr as plain lines when it is not a terminal.
     assert!(stderr(&o).contains("[1/"), "{}", stderr(&o));
 
@@ -116,7 +121,8 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "svg"))
         .collect();
-    assert_eq!((pngs.len(), svgs.len()), (12, 12));
+    // The paper's 12 and the section's 6 (ECDF, scatter, paired histogram on each path).
+    assert_eq!((pngs.len(), svgs.len()), (18, 18));
     for p in &pngs {
         assert_png(p);
     }
@@ -149,6 +155,8 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "figures/fig10-position-error.png",
         "18.2883",
         "30.05 %",
+        "Beyond the paper: 3 draws",
+        "figures/mc-ecdf-stretches.png",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
     }
@@ -166,7 +174,7 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         );
     }
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 12, "every figure inlined");
+    assert_eq!(html.matches("<svg").count(), 18, "every figure inlined");
     assert!(
         !html.contains("<img") && !html.contains("src=\"http"),
         "self-contained"

@@ -29,7 +29,6 @@ pub mod wilcoxon;
 
 pub use draws::{Distribution, Draw, DrawPlan, Source, Support, Varied, VaryError};
 #[cfg(feature = "toml")]
-#[cfg(feature = "toml")]
 pub use runner::{metric_columns, Campaign, CampaignError, RunRow};
 #[cfg(feature = "toml")]
 pub use spec::{CampaignFile, CampaignSpec, SpecError};

@@ -4,8 +4,8 @@ use crate::output;
 use crate::plot;
 use crate::Failure;
 use quadctl::metrics;
-use quadctl::scenario::Scenario;
 use quadctl::metrics::{Metrics, MetricsAccumulator};
+use quadctl::scenario::Scenario;
 use quadctl::sim::{RunOutput, Termination, ThinnedRows, Trace};
 use std::path::{Path, PathBuf};
 

@@ -60,8 +60,22 @@ fn jobs_shards_and_a_killed_resumed_run_give_the_same_runs_csv() {
     let file = write_campaign(&tmp, SMALL);
     let one = tmp.join("one");
     let two = tmp.join("two");
-    run_ok(&["campaign", &file, "--out", one.to_str().unwrap(), "--jobs", "1"]);
-    run_ok(&["campaign", &file, "--out", two.to_str().unwrap(), "--jobs", "2"]);
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        one.to_str().unwrap(),
+        "--jobs",
+        "1",
+    ]);
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        two.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
     let reference = runs(&one);
     assert_eq!(reference, runs(&two), "--jobs 1 and --jobs 2 differ");
     let text = String::from_utf8(reference.clone()).unwrap();
@@ -84,10 +98,27 @@ fn jobs_shards_and_a_killed_resumed_run_give_the_same_runs_csv() {
 
     // Two shards, merged.
     let (s1, s2, merged) = (tmp.join("s1"), tmp.join("s2"), tmp.join("merged"));
-    run_ok(&["campaign", &file, "--out", s1.to_str().unwrap(), "--shard", "1/2"]);
-    run_ok(&["campaign", &file, "--out", s2.to_str().unwrap(), "--shard", "2/2"]);
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        s1.to_str().unwrap(),
+        "--shard",
+        "1/2",
+    ]);
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        s2.to_str().unwrap(),
+        "--shard",
+        "2/2",
+    ]);
     let shard1 = String::from_utf8(runs(&s1)).unwrap();
-    assert!(shard1.lines().skip(1).all(|l| l.starts_with(['0', '2', '4', '6'])));
+    assert!(shard1
+        .lines()
+        .skip(1)
+        .all(|l| l.starts_with(['0', '2', '4', '6'])));
     run_ok(&[
         "campaign",
         "merge",
@@ -105,7 +136,14 @@ fn jobs_shards_and_a_killed_resumed_run_give_the_same_runs_csv() {
     // Killed (SIGKILL) after a few runs, a line cut as a kill mid-write leaves it, resumed.
     let killed = tmp.join("killed");
     let mut child = Command::new(env!("CARGO_BIN_EXE_quadctl"))
-        .args(["campaign", &file, "--out", killed.to_str().unwrap(), "--jobs", "1"])
+        .args([
+            "campaign",
+            &file,
+            "--out",
+            killed.to_str().unwrap(),
+            "--jobs",
+            "1",
+        ])
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -129,7 +167,13 @@ fn jobs_shards_and_a_killed_resumed_run_give_the_same_runs_csv() {
     let next = text.lines().nth(finished + 1).unwrap();
     cut.push_str(&next[..next.len() / 2]);
     std::fs::write(killed.join("runs.csv"), &cut).unwrap();
-    let o = quadctl(&["campaign", &file, "--out", killed.to_str().unwrap(), "--resume"]);
+    let o = quadctl(&[
+        "campaign",
+        &file,
+        "--out",
+        killed.to_str().unwrap(),
+        "--resume",
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stderr(&o).contains("cut"), "{}", stderr(&o));
     assert_eq!(reference, runs(&killed), "the resumed campaign differs");
@@ -144,7 +188,14 @@ fn a_diverging_draw_is_recorded_with_its_reason_and_the_campaign_goes_on() {
     let tmp = temp_dir("campaign-diverge");
     let file = write_campaign(&tmp, SMALL);
     let out = tmp.join("out");
-    run_ok(&["campaign", &file, "--out", out.to_str().unwrap(), "--keep-traces", "1"]);
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        out.to_str().unwrap(),
+        "--keep-traces",
+        "1",
+    ]);
     let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
     let mut header = text.lines().next().unwrap().split(',');
     let limit_col = header
@@ -162,7 +213,10 @@ fn a_diverging_draw_is_recorded_with_its_reason_and_the_campaign_goes_on() {
             completed += 1;
         }
     }
-    assert!(diverged > 0 && completed > 0, "{diverged} diverged, {completed} completed");
+    assert!(
+        diverged > 0 && completed > 0,
+        "{diverged} diverged, {completed} completed"
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let c = &summary["bases"][0]["controllers"][0];
@@ -195,22 +249,48 @@ fn expect_bad(args: &[&str], needle: &str) {
 fn bad_campaigns_exit_2_naming_the_key_or_the_file() {
     let tmp = temp_dir("campaign-bad");
     let cases: [(&str, &str, &str); 8] = [
-        ("dist = \"uniform\"", "dist = \"beta\"", "unknown dist `beta`"),
-        ("low = 0.7\nhigh = 1.3", "low = 1.3\nhigh = 0.7", "plant.mass_scale"),
+        (
+            "dist = \"uniform\"",
+            "dist = \"beta\"",
+            "unknown dist `beta`",
+        ),
+        (
+            "low = 0.7\nhigh = 1.3",
+            "low = 1.3\nhigh = 0.7",
+            "plant.mass_scale",
+        ),
         ("low = 0.7", "low = -0.2", "plant.mass_scale"),
-        ("same_as = \"plant.mass_scale\"", "same_as = \"plant.inertia_scale\"", "cycle"),
-        ("key = \"plant.inertia_scale\"", "key = \"plant.inertia_scael\"", "inertia_scael"),
+        (
+            "same_as = \"plant.mass_scale\"",
+            "same_as = \"plant.inertia_scale\"",
+            "cycle",
+        ),
+        (
+            "key = \"plant.inertia_scale\"",
+            "key = \"plant.inertia_scael\"",
+            "inertia_scael",
+        ),
         ("\"backstepping\"]", "\"backsteping\"]", "backsteping"),
         ("runs = 8", "runs = 0", "campaign.runs"),
-        ("values = [50.0, 0.5]", "values = [50.0, -1.0]", "termination.max_position_error_m"),
+        (
+            "values = [50.0, 0.5]",
+            "values = [50.0, -1.0]",
+            "termination.max_position_error_m",
+        ),
     ];
     for (i, (from, to, needle)) in cases.iter().enumerate() {
         assert!(SMALL.contains(from), "{from}");
         let dir = tmp.join(format!("case{i}"));
         std::fs::create_dir_all(&dir).unwrap();
         let file = write_campaign(&dir, &SMALL.replacen(from, to, 1));
-        expect_bad(&["campaign", &file, "--out", dir.join("o").to_str().unwrap()], needle);
-        expect_bad(&["campaign", &file, "--out", dir.join("o").to_str().unwrap()], &file);
+        expect_bad(
+            &["campaign", &file, "--out", dir.join("o").to_str().unwrap()],
+            needle,
+        );
+        expect_bad(
+            &["campaign", &file, "--out", dir.join("o").to_str().unwrap()],
+            &file,
+        );
     }
     // A normal with a negative std.
     let normal = SMALL.replacen(
@@ -228,14 +308,30 @@ fn bad_campaigns_exit_2_naming_the_key_or_the_file() {
 
     // A folder of another campaign, resumed; a folder with runs, without --resume.
     let out = tmp.join("small");
-    run_ok(&["campaign", &file, "--out", out.to_str().unwrap(), "--runs", "1"]);
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        out.to_str().unwrap(),
+        "--runs",
+        "1",
+    ]);
     let before = runs(&out);
     let other = write_campaign(&tmp, &SMALL.replace("seed = 11", "seed = 12"));
     expect_bad(
-        &["campaign", &other, "--out", out.to_str().unwrap(), "--resume"],
+        &[
+            "campaign",
+            &other,
+            "--out",
+            out.to_str().unwrap(),
+            "--resume",
+        ],
         "another campaign",
     );
-    expect_bad(&["campaign", &other, "--out", out.to_str().unwrap()], "--resume");
+    expect_bad(
+        &["campaign", &other, "--out", out.to_str().unwrap()],
+        "--resume",
+    );
     assert_eq!(before, runs(&out), "a finished run was lost");
 
     // A shard whose last line is cut cannot be merged.
@@ -244,7 +340,13 @@ fn bad_campaigns_exit_2_naming_the_key_or_the_file() {
     std::fs::write(out.join("runs.csv"), text).unwrap();
     let merged = tmp.join("merged");
     expect_bad(
-        &["campaign", "merge", out.to_str().unwrap(), "--out", merged.to_str().unwrap()],
+        &[
+            "campaign",
+            "merge",
+            out.to_str().unwrap(),
+            "--out",
+            merged.to_str().unwrap(),
+        ],
         "runs.csv",
     );
 }

@@ -205,7 +205,10 @@ impl TrailingMax {
                 q.pop_back();
             }
             q.push_back((step, value));
-            while q.front().is_some_and(|&(s, _)| s.saturating_add(self.steps) < step) {
+            while q
+                .front()
+                .is_some_and(|&(s, _)| s.saturating_add(self.steps) < step)
+            {
                 q.pop_front();
             }
         }

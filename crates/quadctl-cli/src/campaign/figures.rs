@@ -57,7 +57,10 @@ pub fn figures(c: &Campaign, rows: &[RunRow], prefix: &str) -> Vec<Plot> {
             .collect();
         plots.push(Plot::Lines(Figure {
             name: format!("{prefix}ecdf-{stem}"),
-            title: format!("{}, {base}: empirical CDF of position ISE (completed runs)", c.name()),
+            title: format!(
+                "{}, {base}: empirical CDF of position ISE (completed runs)",
+                c.name()
+            ),
             x_label: "position ISE, ISE x + y + z [m²·s]".into(),
             panels: vec![Panel {
                 y_label: "share of draws".into(),
@@ -147,7 +150,11 @@ fn histogram_outline(d: &[f64]) -> Vec<(f64, f64)> {
         return Vec::new();
     };
     let hi = finite.iter().copied().fold(lo, f64::max);
-    let width = if hi > lo { (hi - lo) / BINS as f64 } else { 1.0 };
+    let width = if hi > lo {
+        (hi - lo) / BINS as f64
+    } else {
+        1.0
+    };
     let mut counts = [0u64; BINS];
     for x in &finite {
         let k = (((x - lo) / width) as usize).min(BINS - 1);

@@ -82,7 +82,8 @@ impl State {
     /// Writes `dir/campaign.state`.
     pub fn write(&self, dir: &Path) -> Result<(), FolderError> {
         let path = dir.join(STATE);
-        std::fs::write(&path, self.text()).map_err(|e| format!("{}: cannot write: {e}", path.display()))
+        std::fs::write(&path, self.text())
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))
     }
 }
 
@@ -170,7 +171,8 @@ impl Appender {
     /// Creates `path` with the header of `columns`.
     pub fn create(path: &Path, columns: &[String]) -> Result<Self, FolderError> {
         let header = csv_line::header(columns);
-        std::fs::write(path, &header).map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+        std::fs::write(path, &header)
+            .map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
         Self::open(path, header.len() as u64)
     }
 

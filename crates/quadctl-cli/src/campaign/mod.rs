@@ -35,7 +35,9 @@ impl Shard {
     /// Parses `I/N`.
     pub fn parse(text: &str) -> Result<Self, String> {
         let rule = || {
-            format!("--shard {text}: expected I/N with whole numbers 1 <= I <= N (e.g. --shard 1/4)")
+            format!(
+                "--shard {text}: expected I/N with whole numbers 1 <= I <= N (e.g. --shard 1/4)"
+            )
         };
         let (i, n) = text.split_once('/').ok_or_else(rule)?;
         let (index, count) = (
@@ -131,7 +133,12 @@ pub fn load_with(file: &str, runs: Option<u64>, sets: &[String]) -> Result<Campa
 
 /// `quadctl campaign FILE …`.
 pub fn campaign(o: Options) -> Result<(), Failure> {
-    let shard = o.shard.as_deref().map(Shard::parse).transpose().map_err(bad)?;
+    let shard = o
+        .shard
+        .as_deref()
+        .map(Shard::parse)
+        .transpose()
+        .map_err(bad)?;
     let c = load_with(&o.file, o.runs, &o.sets)?;
     let dir = o
         .out
@@ -328,9 +335,13 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), Failure> {
     let mut count = None;
     let mut rows: Vec<RunRow> = Vec::new();
     for d in dirs {
-        let state = State::read(d)
-            .map_err(bad)?
-            .ok_or_else(|| bad(format!("{}: no {} (not a campaign folder)", d.display(), folder::STATE)))?;
+        let state = State::read(d).map_err(bad)?.ok_or_else(|| {
+            bad(format!(
+                "{}: no {} (not a campaign folder)",
+                d.display(),
+                folder::STATE
+            ))
+        })?;
         if state.fingerprint != fingerprint {
             return Err(bad(format!(
                 "{}: a folder of another campaign than {}",

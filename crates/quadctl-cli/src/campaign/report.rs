@@ -80,9 +80,15 @@ pub fn blocks(c: &Campaign, s: &Summary, plots: &[Plot], level: u8) -> Vec<Block
     for b in &s.bases {
         out.push(Block::Heading(level, format!("Base `{}`", b.base)));
         out.push(Block::Table {
-            header: ["controller", "completed", "rate", "Wilson 95 %", "not completed"]
-                .map(String::from)
-                .to_vec(),
+            header: [
+                "controller",
+                "completed",
+                "rate",
+                "Wilson 95 %",
+                "not completed",
+            ]
+            .map(String::from)
+            .to_vec(),
             rows: b
                 .controllers
                 .iter()
@@ -107,7 +113,11 @@ pub fn blocks(c: &Campaign, s: &Summary, plots: &[Plot], level: u8) -> Vec<Block
         });
         let mut rows = Vec::new();
         for k in &b.controllers {
-            for m in k.metrics.iter().filter(|m| SHOWN.contains(&m.metric.as_str())) {
+            for m in k
+                .metrics
+                .iter()
+                .filter(|m| SHOWN.contains(&m.metric.as_str()))
+            {
                 rows.push(vec![
                     k.controller.clone(),
                     format!("`{}`", m.metric),

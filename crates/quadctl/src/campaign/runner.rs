@@ -317,11 +317,13 @@ impl Campaign {
             };
             for value in support.extremes() {
                 for t in self.templates.iter().flatten() {
-                    t.load([assignment(&varied.key, &value)]).map_err(|error| CampaignError::Support {
-                        file: self.file_name.clone(),
-                        key: varied.key.clone(),
-                        value: value.to_string(),
-                        error,
+                    t.load([assignment(&varied.key, &value)]).map_err(|error| {
+                        CampaignError::Support {
+                            file: self.file_name.clone(),
+                            key: varied.key.clone(),
+                            value: value.to_string(),
+                            error,
+                        }
                     })?;
                 }
             }
@@ -380,9 +382,7 @@ impl Campaign {
     /// The columns of `runs.csv`: `draw`, `base`, `controller`, each varied key, `termination`,
     /// `reason`, then [`metric_columns`].
     pub fn columns(&self) -> Vec<String> {
-        let mut c: Vec<String> = ["draw", "base", "controller"]
-            .map(String::from)
-            .to_vec();
+        let mut c: Vec<String> = ["draw", "base", "controller"].map(String::from).to_vec();
         c.extend(self.varied_keys());
         c.push("termination".into());
         c.push("reason".into());
@@ -453,14 +453,12 @@ impl Campaign {
             reason: String::new(),
             metrics: vec![f64::NAN; metric_columns().len()],
         };
-        let built = self
-            .scenario(draw.index, base, controller)
-            .and_then(|s| {
-                s.build().map_err(|e| LoadError {
-                    source: s.name.clone(),
-                    message: e.to_string(),
-                })
-            });
+        let built = self.scenario(draw.index, base, controller).and_then(|s| {
+            s.build().map_err(|e| LoadError {
+                source: s.name.clone(),
+                message: e.to_string(),
+            })
+        });
         let mut sim = match built {
             Ok(sim) => sim,
             Err(e) => {
@@ -566,7 +564,11 @@ impl Campaign {
 
     /// Sorts rows by (draw, base, controller) in file order (rows of other names last).
     pub fn sort_rows(&self, rows: &mut [RunRow]) {
-        rows.sort_by_key(|r| (r.draw, self.position_of(r).unwrap_or((usize::MAX, usize::MAX))));
+        rows.sort_by_key(|r| {
+            (
+                r.draw,
+                self.position_of(r).unwrap_or((usize::MAX, usize::MAX)),
+            )
+        });
     }
-
 }

@@ -268,7 +268,8 @@ impl Summary {
                         .iter()
                         .enumerate()
                         .filter_map(|(k, (name, index))| {
-                            let first: Vec<f64> = both.iter().map(|(a, _)| value(a, *index)).collect();
+                            let first: Vec<f64> =
+                                both.iter().map(|(a, _)| value(a, *index)).collect();
                             let second: Vec<f64> =
                                 both.iter().map(|(_, s)| value(s, *index)).collect();
                             let c = compare_paired(
@@ -304,8 +305,12 @@ impl Summary {
                     if v.iter().any(Option::is_none) || nc < 2 {
                         return None;
                     }
-                    let failed: Vec<&RunRow> =
-                        v.iter().flatten().copied().filter(|r| !r.is_completed()).collect();
+                    let failed: Vec<&RunRow> = v
+                        .iter()
+                        .flatten()
+                        .copied()
+                        .filter(|r| !r.is_completed())
+                        .collect();
                     match failed.as_slice() {
                         [r] => Some(OneDiverged {
                             draw,

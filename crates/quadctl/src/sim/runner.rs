@@ -12,9 +12,9 @@
 //! Nothing is allocated inside the loop: the trace and the timing buffers are reserved before it
 //! (only a divergence formats its one-line explanation).
 
+use super::sink::RowSink;
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
-use super::sink::RowSink;
 use super::trace::{Trace, TraceRow};
 use crate::control::{AttitudeReference, Controller, PositionCommand};
 use crate::error::ControlError;
@@ -219,10 +219,7 @@ impl Simulation {
                     held.position.attitude.as_slice(),
                     held.torque.as_slice()
                 );
-                return self.finish(
-                    times,
-                    diverged(DivergenceReason::NonFinite, t, detail),
-                );
+                return self.finish(times, diverged(DivergenceReason::NonFinite, t, detail));
             }
 
             let wrench = self.disturbances.wrench(k, t);
@@ -239,7 +236,15 @@ impl Simulation {
         // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
         // the commands held from step N − 1; no controller runs at T.
         held.reference = self.controller.attitude_reference();
-        sink.push(&row(n, timing.time(n), &state, m.eta, &sample, &held, false));
+        sink.push(&row(
+            n,
+            timing.time(n),
+            &state,
+            m.eta,
+            &sample,
+            &held,
+            false,
+        ));
         self.finish(times, Termination::Completed)
     }
 

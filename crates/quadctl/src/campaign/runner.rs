@@ -161,9 +161,11 @@ impl RunRow {
     /// Position ISE, ise_x + ise_y + ise_z [m²·s]: the figure of merit of the ECDF and of
     /// `--keep-traces` (docs/campaign.md §4).
     pub fn position_ise(&self) -> f64 {
-        let m = &self.metrics;
-        // duration_s, then ise_x, ise_y, ise_z.
-        m[1] + m[2] + m[3]
+        // duration_s, then ise_x, ise_y, ise_z (NaN for a row without metrics).
+        match self.metrics.get(1..4) {
+            Some([x, y, z]) => x + y + z,
+            _ => f64::NAN,
+        }
     }
 
     /// True for a completed run.
@@ -467,6 +469,8 @@ impl Campaign {
                 return row;
             }
         };
+        // Control times are not a campaign output (and two clock reads per update cost ~2 %).
+        sim.measure_control_time = false;
         // No trace: the metrics accumulated online (docs/campaign.md §3).
         let mut acc = MetricsAccumulator::new(sim.timing.plant_step());
         let run = sim.run_with(&mut acc);
@@ -477,7 +481,9 @@ impl Campaign {
             Termination::Completed => {}
             Termination::Diverged { reason, .. } => row.reason = reason.name().into(),
             // The cause's first words (a controller error's message is free text).
-            Termination::ControllerError { cause, .. } => row.reason = cause.to_string(),
+            Termination::ControllerError { cause, .. } => {
+                row.reason = cause.to_string().replace(['\n', '\r'], " ");
+            }
         }
         row
     }

@@ -6,16 +6,83 @@
 //!
 //! - [`filter`]: the attitude-reference filter (S20);
 //! - [`hinf`]: the nonlinear H∞ attitude controller (S21–S22);
-//! - [`reference`]: the trajectory generator (S12);
+//! - [`reference`](mod@reference): the trajectory generator (S12);
 //! - [`esspc`]: the E-SSPC height and x–y controllers (S13–S18);
 //! - [`inversion`]: tilt limit and attitude inversion (S19);
 //! - [`backstepping`]: the integral backstepping baseline (S23);
 //! - [`cascade`]: position controller, filter and attitude controller composed.
 //!
-//! Two traits, because each has two implementations: a [`PositionController`] (E-SSPC, the
-//! backstepping position part) and an [`AttitudeController`] (H∞, the backstepping attitude
-//! part). Gains are immutable validated values; controller state is only
-//! the integrators.
+//! Two traits for the loops, because each has two implementations: a [`PositionController`]
+//! (E-SSPC, the backstepping position part) and an [`AttitudeController`] (H∞, the backstepping
+//! attitude part); and one for a whole flight controller, [`Controller`], which the simulator is
+//! generic over ([`Cascade`] composes a position and an attitude controller with the filter).
+//! Gains are immutable validated values; controller state is only the integrators (and the
+//! filter's state).
+//!
+//! ## Example: a controller outside the simulator
+//!
+//! The nonlinear H∞ attitude law (S21) with the paper's tuning, hovering with a roll of 0.1 rad
+//! against a zero reference: with η̇ = 0 and σ = 0 it reduces to τηa = −(b Ixx + a ωu⁻²) e, a
+//! restoring roll torque.
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quadctl::control::{
+//!     AttitudeController, AttitudeInput, AttitudeReference, HinfAttitude, HinfTuning,
+//!     IntegralAction,
+//! };
+//! use quadctl::model::VehicleParams;
+//!
+//! let vehicle = VehicleParams::paper(); // Ixx = 0.004 kg·m²
+//! let tuning = HinfTuning::default(); // ω1 = 0.1, ω2 = 3, ω3 = 9, ωu = 1.5
+//! let mut hinf = HinfAttitude::new(&vehicle, &tuning, 0.001, IntegralAction::On)?;
+//! let input = AttitudeInput {
+//!     eta: Vector3::new(0.1, 0.0, 0.0),
+//!     eta_dot: Vector3::zeros(),
+//!     reference: AttitudeReference::constant(Vector3::zeros()),
+//!     torque_saturated: [false; 3],
+//! };
+//! let tau = hinf.update(&input)?;
+//! let a = (3.0_f64.powi(2) + 2.0 * 0.1 * 9.0).sqrt() / 0.1;
+//! let b = 9.0 / 0.1;
+//! let expected = -(b * 0.004 + a / 1.5_f64.powi(2)) * 0.1; // ≈ −1.497 N·m
+//! assert!((tau.x - expected).abs() < 1e-12 && tau.x < 0.0);
+//! assert!(tau.y.abs() < 1e-12 && tau.z.abs() < 1e-12);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! The E-SSPC position controller (S13–S19) with the paper's tuning, at rest at the origin with
+//! the reference 1 m ahead (x) and 1 m up: more thrust than the weight, and a positive pitch
+//! (z up, R = Rz Ry Rx: θ > 0 tilts the thrust towards +x).
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use quadctl::control::{CommandLimits, Esspc, EsspcTuning, IntegralAction, PositionController};
+//! use quadctl::model::{Measurement, VehicleParams};
+//! use quadctl::path::PathSample;
+//!
+//! let vehicle = VehicleParams::paper();
+//! let limits = CommandLimits::default();
+//! let mut esspc = Esspc::new(&vehicle, &EsspcTuning::default(), &limits, 0.05, IntegralAction::On)?;
+//! let at_rest = Measurement {
+//!     position: Vector3::zeros(),
+//!     velocity: Vector3::zeros(),
+//!     eta: Vector3::zeros(),
+//!     eta_dot: Vector3::zeros(),
+//! };
+//! let reference = PathSample {
+//!     position: Vector3::new(1.0, 0.0, 1.0),
+//!     velocity: Vector3::zeros(),
+//!     acceleration: Vector3::zeros(),
+//!     yaw: 0.0,
+//! };
+//! let command = esspc.update(&at_rest, &reference)?;
+//! assert!(command.thrust.is_finite() && command.attitude.iter().all(|v| v.is_finite()));
+//! assert!(command.thrust > vehicle.hover_thrust()); // U1 > m g = 7.26 N
+//! assert!(command.attitude.y > 0.0); // θc > 0: towards +x
+//! assert!(command.attitude.x.abs() < 1e-12); // φc = 0: no y error
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 pub mod backstepping;
 pub mod cascade;
@@ -41,11 +108,11 @@ use nalgebra::Vector3;
 /// `tilt_max_rad`). A controller never reads the plant's actuator settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CommandLimits {
-    /// Lowest commanded thrust [N].
+    /// Lowest commanded thrust \[N\].
     pub thrust_min: f64,
-    /// Highest commanded thrust [N].
+    /// Highest commanded thrust \[N\].
     pub thrust_max: f64,
-    /// Largest total tilt acos(cθ cφ) commanded [rad], in (0, π/2).
+    /// Largest total tilt acos(cθ cφ) commanded \[rad\], in (0, π/2).
     pub tilt_max: f64,
 }
 
@@ -62,6 +129,11 @@ impl Default for CommandLimits {
 
 impl CommandLimits {
     /// Checks the limits.
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `controller.thrust_min_n` / `controller.thrust_max_n` for a
+    /// non-finite bound or thrust_min ≥ thrust_max, at `controller.tilt_max_rad` for a tilt
+    /// outside (0, π/2).
     pub fn validate(&self) -> Result<(), ConfigError> {
         check::finite("controller.thrust_min_n", self.thrust_min)?;
         check::finite("controller.thrust_max_n", self.thrust_max)?;
@@ -102,9 +174,9 @@ impl CommandLimits {
 /// What a position controller commands at one outer update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PositionCommand {
-    /// Thrust U1 after the controller's own clamp [N] (S19 step 1).
+    /// Thrust U1 after the controller's own clamp \[N\] (S19 step 1).
     pub thrust: f64,
-    /// Attitude command ηc = [φc, θc, ψc] [rad] (S19 steps 3–4).
+    /// Attitude command ηc = [φc, θc, ψc] \[rad\] (S19 steps 3–4).
     pub attitude: Vector3<f64>,
     /// The controller clamped U1 to its thrust limits.
     pub thrust_limited: bool,
@@ -149,6 +221,11 @@ pub trait PositionController: Send {
     /// Zeroes the integrators.
     fn reset(&mut self);
     /// One update: the command for this instant, then the integrators advanced by Δt.
+    ///
+    /// # Errors
+    /// A [`ControlError`] when the measurement or the path sample is not finite
+    /// ([`ControlError::NonFiniteInput`]), or a computed value is not finite or a matrix cannot
+    /// be factorised; the simulator then ends the run `controller_error`.
     fn update(
         &mut self,
         measurement: &Measurement,
@@ -159,7 +236,7 @@ pub trait PositionController: Send {
 /// What an attitude controller receives at one inner update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AttitudeInput {
-    /// Measured η [rad].
+    /// Measured η \[rad\].
     pub eta: Vector3<f64>,
     /// Measured η̇ [rad/s].
     pub eta_dot: Vector3<f64>,
@@ -172,6 +249,10 @@ pub struct AttitudeInput {
 impl AttitudeInput {
     /// A NaN or ∞ in the measurement or the reference is refused: a controller never computes on
     /// it (the simulator ends the run `controller_error`).
+    ///
+    /// # Errors
+    /// [`ControlError::NonFiniteInput`] naming `controller` and the first non-finite input:
+    /// `eta`, `eta_dot`, `eta_r`, `eta_r_dot` or `eta_r_ddot`.
     pub fn check_finite(&self, controller: &'static str) -> Result<(), ControlError> {
         let bad = |v: &Vector3<f64>| !v.iter().all(|x| x.is_finite());
         let what = if bad(&self.eta) {
@@ -196,6 +277,10 @@ pub trait AttitudeController: Send {
     /// Zeroes the integrators.
     fn reset(&mut self);
     /// One update: the torque for this instant, then the integrators advanced by h_att.
+    ///
+    /// # Errors
+    /// A [`ControlError`] when an input is not finite (see [`AttitudeInput::check_finite`]) or
+    /// the computed torque is not; the simulator then ends the run `controller_error`.
     fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError>;
 }
 
@@ -204,7 +289,7 @@ pub trait AttitudeController: Send {
 /// controller (for example a geometric one on SE(3)) implements this and flies in the simulator
 /// unchanged.
 pub trait Controller: Send + std::fmt::Debug {
-    /// Zeroes the controller's state before a run; `eta` [rad] is the measured attitude (the
+    /// Zeroes the controller's state before a run; `eta` \[rad\] is the measured attitude (the
     /// attitude reference starts there).
     fn reset(&mut self, eta: &Vector3<f64>);
 
@@ -219,7 +304,7 @@ pub trait Controller: Send + std::fmt::Debug {
         reference: &PathSample,
     ) -> Result<PositionCommand, ControlError>;
 
-    /// One inner update at h_att with the attitude command `eta_c` [rad] in force and the body
+    /// One inner update at h_att with the attitude command `eta_c` \[rad\] in force and the body
     /// torques the actuator clamped on the previous plant step: the attitude reference used
     /// (logged) and the generalised torque τηa [N·m], or the error that ends the run.
     fn attitude_update(

@@ -129,8 +129,9 @@ pub fn write_number(out: &mut String, x: f64) {
     }
 }
 
-/// Writes `trace.csv`: every `log_every`-th row and always the last; with `rotors` the
-/// [`ROTOR_COLUMNS`] after the others.
+/// Writes `trace.csv`: the rows whose step is a multiple of `log_every` and always the last (so
+/// rows already thinned by `quadctl::sim::ThinnedRows` are written as they are); with `rotors`
+/// the [`ROTOR_COLUMNS`] after the others.
 pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64, rotors: bool) -> Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
@@ -141,7 +142,7 @@ pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64, rotors: bool)
         vec![String::with_capacity(24); TRACE_COLUMNS.len() + extra.len()];
     let last = rows.len().saturating_sub(1);
     for (i, r) in rows.iter().enumerate() {
-        if i % log_every.max(1) as usize != 0 && i != last {
+        if !r.step.is_multiple_of(log_every.max(1)) && i != last {
             continue;
         }
         let values = row_values(r).into_iter().chain(rotor_values(r));

@@ -38,8 +38,13 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "duration_s=6.0",
         "--set",
         "simulation.log_every=50",
+        "--mc-runs",
+        "3",
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
+    // The section "Beyond the paper": paper-mc, 3 draws × 2 paths × 2 controllers.
+    let mc = std::fs::read_to_string(out.join("monte-carlo").join("runs.csv")).unwrap();
+    assert_eq!(mc.lines().count(), 1 + 3 * 2 * 2);
     // Progress goes to stderr as plain lines when it is not a terminal.
     assert!(stderr(&o).contains("[1/"), "{}", stderr(&o));
 
@@ -116,9 +121,10 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "svg"))
         .collect();
-    // The paper's 12, the 3 of "Beyond the paper: constraints" and the rotor-level section's 4
-    // (position error, rotor speeds, wind, position error in moderate turbulence).
-    assert_eq!((pngs.len(), svgs.len()), (19, 19));
+    // The paper's 12, the 3 of "Beyond the paper: constraints", the rotor-level section's 4
+    // (position error, rotor speeds, wind, position error in moderate turbulence) and the Monte
+    // Carlo section's 6 (ECDF, scatter, paired histogram on each path).
+    assert_eq!((pngs.len(), svgs.len()), (25, 25));
     for p in &pngs {
         assert_png(p);
     }
@@ -160,6 +166,8 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "Beyond the paper: a rotor-level vehicle",
         "figures/rotors-speeds.png",
         "Moderate turbulence (W20 = 15.4 m/s), mpc-hinf:",
+        "Beyond the paper: 3 draws",
+        "figures/mc-ecdf-stretches.png",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
     }
@@ -211,8 +219,8 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert_eq!(
         html.matches("<svg").count(),
-        19,
-        "every figure inlined (12 + 3 of the constraints section + 4 of the rotor section)"
+        25,
+        "every figure inlined (12 + 3 constraints + 4 rotors + 6 Monte Carlo)"
     );
     assert!(
         !html.contains("<img") && !html.contains("src=\"http"),

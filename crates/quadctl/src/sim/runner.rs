@@ -14,6 +14,7 @@
 //! Nothing is allocated inside the loop: the trace and the timing buffers are reserved before it
 //! (only a divergence formats its one-line explanation).
 
+use super::sink::RowSink;
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
 use super::trace::{RotorRow, Trace, TraceRow};
@@ -88,6 +89,35 @@ pub struct RunOutput {
     pub allocation: Option<AllocationMode>,
 }
 
+/// How a run without a kept trace ended ([`Simulation::run_with`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunEnd {
+    /// How it ended.
+    pub termination: Termination,
+    /// Measured controller update times (empty if not measured).
+    pub control_times: ControlTimes,
+    /// The rates the run used.
+    pub timing: Timing,
+    /// The controller's QP statistics, as [`RunOutput::qp_stats`].
+    pub qp_stats: Option<QpStats>,
+    /// The rotor plant's allocation mode, as [`RunOutput::allocation`].
+    pub allocation: Option<AllocationMode>,
+}
+
+impl RunOutput {
+    /// The output of a run whose rows a sink kept as `trace` ([`Simulation::run_with`]).
+    pub fn new(trace: Trace, end: RunEnd) -> Self {
+        Self {
+            trace,
+            termination: end.termination,
+            control_times: end.control_times,
+            timing: end.timing,
+            qp_stats: end.qp_stats,
+            allocation: end.allocation,
+        }
+    }
+}
+
 /// The commands in force.
 #[derive(Clone, Copy)]
 struct Held {
@@ -103,13 +133,35 @@ impl Simulation {
     /// Runs the scenario from its initial state (controllers reset). Repeating a run gives a
     /// bit-identical trace.
     pub fn run(&mut self) -> RunOutput {
-        let timing = self.timing;
-        let h = timing.plant_step();
-        let n = timing.steps;
         // Reserve the whole trace up front so the loop never reallocates; if the allocator
         // refuses (a very long run), grow as needed instead of aborting.
         let mut rows = Vec::new();
-        let _ = rows.try_reserve_exact(n as usize + 1);
+        let _ = rows.try_reserve_exact(self.timing.steps as usize + 1);
+        let end = self.run_with(&mut rows);
+        let trace = Trace {
+            rows,
+            plant_step: self.timing.plant_step(),
+        };
+        RunOutput::new(trace, end)
+    }
+
+    /// The rotor plant's allocation mode (`None` on the ideal plant): what a
+    /// [`crate::metrics::MetricsAccumulator`] of this run needs to know.
+    pub fn allocation(&self) -> Option<AllocationMode> {
+        match &self.plant {
+            PlantModel::Ideal { .. } => None,
+            PlantModel::Rotors(r) => Some(r.allocator.mode()),
+        }
+    }
+
+    /// Runs the scenario as [`Simulation::run`] does, handing each row to `sink` as it is
+    /// produced instead of keeping a trace (rows k = 0 … N, or up to the first bad row): with
+    /// a [`crate::metrics::MetricsAccumulator`] as the sink a run holds no trace at all. The
+    /// rows are those of [`Simulation::run`], bit for bit.
+    pub fn run_with(&mut self, sink: &mut impl RowSink) -> RunEnd {
+        let timing = self.timing;
+        let h = timing.plant_step();
+        let n = timing.steps;
         let mut times = ControlTimes::default();
         if self.measure_control_time {
             times
@@ -145,8 +197,8 @@ impl Simulation {
         };
         let mut sample = self.path.sample(0.0);
         if let Some((reason, detail)) = self.check(&state, &m, &sample) {
-            rows.push(row(0, 0.0, &state, m.eta, &sample, &held, false));
-            return self.finish(rows, times, diverged(reason, 0.0, detail));
+            sink.push(&row(0, 0.0, &state, m.eta, &sample, &held, false));
+            return self.finish(times, diverged(reason, 0.0, detail));
         }
 
         for k in 0..n {
@@ -202,9 +254,9 @@ impl Simulation {
                     .actuate(&trig, held.position.thrust, &held.torque);
             }
             held.wind = self.wind.sample(k, t);
-            rows.push(row(k, t, &state, m.eta, &sample, &held, position_update));
+            sink.push(&row(k, t, &state, m.eta, &sample, &held, position_update));
             if let Some(cause) = failure {
-                return self.finish(rows, times, Termination::ControllerError { t, cause });
+                return self.finish(times, Termination::ControllerError { t, cause });
             }
             if !finite {
                 let detail = format!(
@@ -213,11 +265,7 @@ impl Simulation {
                     held.position.attitude.as_slice(),
                     held.torque.as_slice()
                 );
-                return self.finish(
-                    rows,
-                    times,
-                    diverged(DivergenceReason::NonFinite, t, detail),
-                );
+                return self.finish(times, diverged(DivergenceReason::NonFinite, t, detail));
             }
 
             let wrench = self.disturbances.wrench(k, t);
@@ -229,36 +277,32 @@ impl Simulation {
             (m, trig) = state.body.measure_with_trig();
             if let Some((reason, detail)) = self.check(&state, &m, &sample) {
                 held.reference = self.controller.attitude_reference();
-                rows.push(row(k + 1, t_next, &state, m.eta, &sample, &held, false));
-                return self.finish(rows, times, diverged(reason, t_next, detail));
+                sink.push(&row(k + 1, t_next, &state, m.eta, &sample, &held, false));
+                return self.finish(times, diverged(reason, t_next, detail));
             }
         }
         // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
         // the commands held from step N − 1; no controller runs at T.
         held.reference = self.controller.attitude_reference();
-        rows.push(row(n, timing.time(n), &state, m.eta, &sample, &held, false));
-        self.finish(rows, times, Termination::Completed)
+        sink.push(&row(
+            n,
+            timing.time(n),
+            &state,
+            m.eta,
+            &sample,
+            &held,
+            false,
+        ));
+        self.finish(times, Termination::Completed)
     }
 
-    fn finish(
-        &self,
-        rows: Vec<TraceRow>,
-        control_times: ControlTimes,
-        termination: Termination,
-    ) -> RunOutput {
-        RunOutput {
-            trace: Trace {
-                rows,
-                plant_step: self.timing.plant_step(),
-            },
+    fn finish(&self, control_times: ControlTimes, termination: Termination) -> RunEnd {
+        RunEnd {
             termination,
             control_times,
             timing: self.timing,
             qp_stats: self.controller.qp_stats(),
-            allocation: match &self.plant {
-                PlantModel::Ideal { .. } => None,
-                PlantModel::Rotors(r) => Some(r.allocator.mode()),
-            },
+            allocation: self.allocation(),
         }
     }
 

@@ -1,0 +1,86 @@
+"""`quadctl.run` gives the CLI's metrics.json and trace.csv, number for number."""
+
+import csv
+import json
+import math
+import subprocess
+
+import numpy as np
+import pytest
+
+import quadctl
+
+# Measured wall-clock times of the controller updates differ from run to run.
+NOT_REPEATABLE = {"control_time_us"}
+
+CASES = [
+    ("circle", None, {}),
+    ("stretches", None, {}),
+    ("circle", "backstepping", {"plant.mass_scale": 1.3}),
+]
+
+
+def cli_run(quadctl_bin, name, controller, values, out):
+    cmd = [str(quadctl_bin), "run", name, "--out", str(out)]
+    if controller:
+        cmd += ["--controller", controller]
+    for key, value in values.items():
+        cmd += ["--set", f"{key}={value}"]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    with open(out / "metrics.json") as f:
+        metrics = json.load(f)
+    with open(out / "trace.csv", newline="") as f:
+        rows = list(csv.reader(f))
+    return metrics, rows[0], rows[1:]
+
+
+@pytest.mark.parametrize("name,controller,values", CASES)
+def test_metrics_and_trace_equal_the_cli(quadctl_bin, tmp_path, name, controller, values):
+    cli_metrics, header, rows = cli_run(quadctl_bin, name, controller, values, tmp_path)
+    sc = quadctl.Scenario.load(name).with_values(values)
+    run = quadctl.run(sc, controller=controller)
+
+    assert run.termination == cli_metrics["termination"] == {"kind": "completed"}
+    assert run.metrics["controller"] == (controller or "mpc-hinf")
+    assert run.metrics.keys() == cli_metrics.keys()
+    for key in cli_metrics.keys() - NOT_REPEATABLE:
+        assert run.metrics[key] == cli_metrics[key], key
+    assert run.metrics["control_time_us"].keys() == cli_metrics["control_time_us"].keys()
+
+    assert header == quadctl.TRACE_COLUMNS
+    assert list(run.trace) == header
+    columns = np.array([[float(v) for v in row] for row in rows]).T
+    for name_, column in zip(header, columns):
+        got = run.trace[name_]
+        assert got.dtype == np.float64 and got.shape == column.shape, name_
+        # trace.csv holds shortest round-trip numbers: equal bit for bit.
+        np.testing.assert_array_equal(got, column, err_msg=name_)
+
+
+def test_the_trace_follows_log_every():
+    run = quadctl.run(quadctl.Scenario.load("circle").with_values({"duration_s": 1.0, "simulation.log_every": 7}))
+    t = run.trace["t_s"]
+    # 1001 plant rows: every 7th (0, 7, …, 994) and the last (1000).
+    assert len(t) == 144
+    assert t[-1] == 1.0
+    assert math.isclose(t[1], 0.007)
+
+
+def test_a_diverging_run_returns_its_termination():
+    sc = quadctl.Scenario.load("circle").with_values({"termination.max_position_error_m": 0.01})
+    run = quadctl.run(sc)
+    assert run.termination["kind"] == "diverged"
+    assert run.termination["reason"] == "position"
+    assert run.termination["t_s"] == 0.0
+    assert run.metrics["termination"] == run.termination
+    assert len(run.trace["t_s"]) >= 1
+
+
+def test_trace_frame_is_a_dataframe_of_the_trace():
+    pandas = pytest.importorskip("pandas")
+    run = quadctl.run(quadctl.Scenario.load("circle").with_values({"duration_s": 2.0}))
+    frame = run.trace_frame()
+    assert isinstance(frame, pandas.DataFrame)
+    assert list(frame.columns) == quadctl.TRACE_COLUMNS
+    np.testing.assert_array_equal(frame["z_m"].to_numpy(), run.trace["z_m"])

@@ -5,10 +5,10 @@ use crate::error::scenario_error;
 use crate::guard::catch;
 use crate::output::{self, TRACE_COLUMNS};
 use crate::scenario::{assignment, PyScenario};
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArrayMethods};
 use pyo3::exceptions::{PyImportError, PyRuntimeError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::{PyDict, PyList, PySlice};
 use quadctl::scenario::Scenario;
 use quadctl::sim::TraceRow;
 
@@ -74,7 +74,9 @@ impl PyRun {
 /// released.
 struct RunData {
     metrics_json: String,
-    columns: Vec<Vec<f64>>,
+    /// The trace rows `trace.csv` holds, row-major: `rows` × `TRACE_COLUMNS.len()`.
+    table: Vec<f64>,
+    rows: usize,
 }
 
 /// Why [`simulate`] failed.
@@ -83,26 +85,23 @@ enum SimulateError {
     Output(String),
 }
 
-/// The trace columns of the rows `trace.csv` holds: every `log_every`-th and the last.
+/// The rows `trace.csv` holds (every `log_every`-th and the last), row-major in
+/// [`TRACE_COLUMNS`] order: one allocation, written in sequence.
 ///
 /// SWITCH(cli): the row selection is `output::write_trace`'s; take it from the library (with
 /// `TRACE_COLUMNS`) once it lives there.
-fn columns(rows: &[TraceRow], log_every: u64) -> Vec<Vec<f64>> {
+fn table(rows: &[TraceRow], log_every: u64) -> (Vec<f64>, usize) {
     let every = log_every.max(1) as usize;
     let last = rows.len().saturating_sub(1);
-    let n = rows.len().div_ceil(every) + 1;
-    let mut cols: Vec<Vec<f64>> = (0..TRACE_COLUMNS.len())
-        .map(|_| Vec::with_capacity(n))
-        .collect();
+    let selected = |i: usize| i.is_multiple_of(every) || i == last;
+    let n = (0..rows.len()).filter(|&i| selected(i)).count();
+    let mut table = Vec::with_capacity(n * TRACE_COLUMNS.len());
     for (i, r) in rows.iter().enumerate() {
-        if i % every != 0 && i != last {
-            continue;
-        }
-        for (col, v) in cols.iter_mut().zip(output::row_values(r)) {
-            col.push(v);
+        if selected(i) {
+            table.extend_from_slice(&output::row_values(r));
         }
     }
-    cols
+    (table, n)
 }
 
 fn simulate(s: &Scenario) -> Result<RunData, SimulateError> {
@@ -111,9 +110,11 @@ fn simulate(s: &Scenario) -> Result<RunData, SimulateError> {
     let m = quadctl::metrics::compute(&run.trace, &run.control_times);
     let metrics_json = output::metrics_json(s, &run.termination, &m)
         .map_err(|e| SimulateError::Output(format!("{e:#}")))?;
+    let (table, rows) = table(&run.trace.rows, s.simulation.log_every);
     Ok(RunData {
         metrics_json,
-        columns: columns(&run.trace.rows, s.simulation.log_every),
+        table,
+        rows,
     })
 }
 
@@ -160,9 +161,12 @@ pub fn run(
         .import("json")?
         .call_method1("loads", (data.metrics_json,))?;
     let termination = metrics.get_item("termination")?.call_method0("copy")?;
+    // One (rows, columns) array; the trace's columns are views of it (strided by one row).
+    let table = PyArray1::from_vec(py, data.table).reshape([data.rows, TRACE_COLUMNS.len()])?;
     let trace = PyDict::new(py);
-    for (name, col) in TRACE_COLUMNS.iter().zip(data.columns) {
-        trace.set_item(name, PyArray1::from_vec(py, col))?;
+    let all = PySlice::full(py);
+    for (c, name) in TRACE_COLUMNS.iter().enumerate() {
+        trace.set_item(name, table.get_item((&all, c))?)?;
     }
     Ok(PyRun {
         termination: termination.unbind(),

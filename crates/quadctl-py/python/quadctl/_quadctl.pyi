@@ -57,7 +57,9 @@ class Run:
     termination: Dict[str, Any]
     #: The contents of ``metrics.json`` (``metrics["ise"]["x"]``; termination included).
     metrics: Dict[str, Any]
-    #: Column name (``TRACE_COLUMNS``) -> float64 array: the rows ``trace.csv`` holds.
+    #: Column name (``TRACE_COLUMNS``) -> float64 array: the rows ``trace.csv`` holds. The
+    #: arrays are views of one (rows, columns) array, strided by a row (use
+    #: ``numpy.ascontiguousarray`` where contiguous memory is needed).
     trace: Dict[str, npt.NDArray[np.float64]]
     #: The scenario as run (with the ``controller`` given to ``run``).
     scenario: Scenario

@@ -1,15 +1,16 @@
-//! The files of a run (interfaces.md "Output of run"): `trace.csv`, `metrics.json`,
-//! `scenario.toml`.
+//! The files of a run: `trace.csv`, `metrics.json` and `scenario.toml`, which a rerun of the
+//! same scenario reproduces bit for bit, and `timing.json`, the measured wall-clock control
+//! times, which it does not (`docs/simulation.md`).
 
 use anyhow::{Context, Result};
-use quadctl::metrics::Metrics;
+use quadctl::metrics::{ControlTime, Metrics};
 use quadctl::scenario::Scenario;
 use quadctl::sim::{RunOutput, Termination, TraceRow};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::Path;
 
-/// The columns of `trace.csv`: the normative ones of interfaces.md, in order, then ours.
+/// The columns of `trace.csv`: the normative ones (`docs/simulation.md`), in order, then ours.
 pub const TRACE_COLUMNS: [&str; 36] = [
     "t_s",
     "x_m",
@@ -137,6 +138,10 @@ enum TerminationJson {
         t_s: f64,
         detail: String,
     },
+    ControllerError {
+        t_s: f64,
+        detail: String,
+    },
 }
 
 /// `metrics.json`.
@@ -162,12 +167,47 @@ pub fn metrics_json(
             t_s: *t,
             detail: detail.clone(),
         },
+        Termination::ControllerError { t, cause } => TerminationJson::ControllerError {
+            t_s: *t,
+            detail: cause.to_string(),
+        },
     };
     let file = MetricsFile {
         scenario: &scenario.name,
-        controller: scenario.controller.kind.name(),
+        controller: scenario.controller.kind().name(),
         termination,
         metrics,
+    };
+    Ok(serde_json::to_string_pretty(&file)? + "\n")
+}
+
+/// How many updates of each loop were timed.
+#[derive(Serialize)]
+struct TimedUpdates {
+    position: usize,
+    attitude: usize,
+}
+
+/// `timing.json`.
+#[derive(Serialize)]
+struct TimingFile<'a> {
+    scenario: &'a str,
+    controller: &'a str,
+    control_time_us: &'a ControlTime,
+    timed_updates: TimedUpdates,
+}
+
+/// The JSON text of `timing.json`: median and p99 of one position / attitude update [µs] and
+/// how many updates were timed.
+pub fn timing_json(scenario: &Scenario, run: &RunOutput, times: &ControlTime) -> Result<String> {
+    let file = TimingFile {
+        scenario: &scenario.name,
+        controller: scenario.controller.kind().name(),
+        control_time_us: times,
+        timed_updates: TimedUpdates {
+            position: run.control_times.position_us.len(),
+            attitude: run.control_times.attitude_us.len(),
+        },
     };
     Ok(serde_json::to_string_pretty(&file)? + "\n")
 }
@@ -180,12 +220,13 @@ pub fn scenario_toml(scenario: &Scenario) -> Result<String> {
     ))
 }
 
-/// Writes the three files of a run into `dir` (created if needed).
+/// Writes the four files of a run into `dir` (created if needed).
 pub fn write_run(
     dir: &Path,
     scenario: &Scenario,
     run: &RunOutput,
     metrics: &Metrics,
+    times: &ControlTime,
 ) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
     write_trace(
@@ -201,6 +242,7 @@ pub fn write_run(
         "metrics.json",
         metrics_json(scenario, &run.termination, metrics)?,
     )?;
+    write("timing.json", timing_json(scenario, run, times)?)?;
     write("scenario.toml", scenario_toml(scenario)?)?;
     Ok(())
 }
@@ -241,5 +283,25 @@ mod tests {
         let mut s = String::new();
         write_number(&mut s, f64::NAN);
         assert_eq!(s, "NaN");
+    }
+
+    #[test]
+    fn a_controller_error_is_its_own_termination_in_metrics_json() {
+        let scenario = crate::load::load("circle", &[]).unwrap();
+        let termination = Termination::ControllerError {
+            t: 0.1,
+            cause: quadctl::ControlError::NotPositiveDefinite {
+                controller: "E-SSPC position",
+                what: "beta^2 H0 + R",
+            },
+        };
+        let json = metrics_json(&scenario, &termination, &Metrics::default()).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(v["termination"]["kind"], "controller_error");
+        assert_eq!(v["termination"]["t_s"], 0.1);
+        assert_eq!(
+            v["termination"]["detail"],
+            "E-SSPC position: `beta^2 H0 + R` is not positive definite"
+        );
     }
 }

@@ -8,6 +8,8 @@ use nalgebra::Vector3;
 use quadctl::control::backstepping::{
     BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
+use quadctl::control::esspc::{ConstraintSettings, Constraints};
+use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, CommandLimits, Esspc,
     EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionController,
@@ -60,15 +62,60 @@ fn controller_steps_allocate_nothing() {
         torque_saturated: [false; 3],
     };
 
-    let mut esspc = Esspc::new(&v, &EsspcTuning::default(), &limits, 0.05, true, false).unwrap();
+    let mut esspc = Esspc::new(
+        &v,
+        &EsspcTuning::default(),
+        &limits,
+        0.05,
+        IntegralAction::On,
+    )
+    .unwrap();
     // Unequal x and y tunings: two separate factorisations, also allocation-free.
     let mut tuning = EsspcTuning::default();
     tuning.xy.q[3] = 30.0;
-    let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, true, false).unwrap();
-    let mut hinf = HinfAttitude::new(&v, &HinfTuning::default(), 0.001, true, true).unwrap();
+    let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, IntegralAction::On).unwrap();
+    // The constrained E-SSPC (S30–S32) with every kind of row, on limits tight enough that rows
+    // are active at this measurement: the QP path allocates nothing either.
+    let tight = CommandLimits {
+        thrust_min: 0.0,
+        thrust_max: 7.3,
+        tilt_max: 0.02,
+    };
+    let qp = ConstraintSettings {
+        constraints: Constraints::Qp,
+        thrust_rate_max_n_s: Some(5.0),
+        tilt_rate_max_s: Some(0.2),
+        ..ConstraintSettings::default()
+    };
+    let mut esspc_qp = Esspc::new(
+        &v,
+        &EsspcTuning::default(),
+        &tight,
+        0.05,
+        IntegralAction::On,
+    )
+    .unwrap()
+    .with_constraints(&qp)
+    .unwrap();
+    let mut esspc_qp_split = Esspc::new(&v, &tuning, &tight, 0.05, IntegralAction::On)
+        .unwrap()
+        .with_constraints(&qp)
+        .unwrap();
+    let _ = esspc_qp.update(&m, &r);
+    let _ = esspc_qp_split.update(&m, &r);
+    let mut hinf = HinfAttitude::new(
+        &v,
+        &HinfTuning::default(),
+        0.001,
+        IntegralAction::OnWithAntiWindup,
+    )
+    .unwrap();
     let gains = BacksteppingGains::default();
-    let mut bs_pos = BacksteppingPosition::new(&v, &gains, &limits, 0.05, true, true).unwrap();
-    let mut bs_att = BacksteppingAttitude::new(&v, &gains, 0.001, true, true).unwrap();
+    let mut bs_pos =
+        BacksteppingPosition::new(&v, &gains, &limits, 0.05, IntegralAction::OnWithAntiWindup)
+            .unwrap();
+    let mut bs_att =
+        BacksteppingAttitude::new(&v, &gains, 0.001, IntegralAction::OnWithAntiWindup).unwrap();
     let mut filter = AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap();
     let plant = Plant::new(PlantParams::new(&v, 1.0, 1.0, [2e-4, 4e-4, 3e-4]).unwrap());
     let state = PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot);
@@ -80,6 +127,8 @@ fn controller_steps_allocate_nothing() {
         for _ in 0..100 {
             esspc.update(&m, &r).unwrap();
             esspc_split.update(&m, &r).unwrap();
+            esspc_qp.update(&m, &r).unwrap();
+            esspc_qp_split.update(&m, &r).unwrap();
             hinf.update(&input).unwrap();
             bs_pos.update(&m, &r).unwrap();
             bs_att.update(&input).unwrap();
@@ -92,6 +141,12 @@ fn controller_steps_allocate_nothing() {
     });
     assert!(out.is_ok());
     assert_eq!(n, 0, "{n} allocations in 100 control steps");
+    // The premise of the QP part: rows were active.
+    let stats = esspc_qp.qp_stats().unwrap();
+    assert!(
+        stats.height.active_fraction > 0.5 && stats.xy.active_fraction > 0.5,
+        "{stats:?}"
+    );
 }
 
 #[test]
@@ -112,4 +167,45 @@ fn the_simulation_loop_allocates_independently_of_its_length() {
         (1..=4).contains(&short),
         "{short} allocations per run (the counter counts)"
     );
+}
+
+#[test]
+fn rotor_plant_allocation_and_wind_steps_allocate_nothing() {
+    use quadctl::model::allocation::{AllocationMode, Allocator};
+    use quadctl::model::presets::VehiclePreset;
+    use quadctl::model::rotors::RotorPlant;
+    use quadctl::model::{PlantModel, RotorVehicle};
+    use quadctl::wind::{DrydenParams, WindField, WindSpec};
+
+    let preset = VehiclePreset::Hummingbird;
+    let rotors = preset.rotors();
+    let body = PlantParams::nominal(&preset.vehicle()).unwrap();
+    let model = PlantModel::Rotors(RotorVehicle {
+        plant: RotorPlant::new(body, &rotors, 0.9, true).unwrap(),
+        allocator: Allocator::from_rotors(&rotors, AllocationMode::Prioritized).unwrap(),
+    });
+    let spec = WindSpec {
+        mean: Vector3::new(2.0, 0.0, 0.0),
+        gusts: Vec::new(),
+        turbulence: Some(DrydenParams::new(10.0, 7.7, 3)),
+    };
+    let mut wind = WindField::new(&spec, 1e-3).unwrap();
+    let m = common::measurement();
+    let trig = EulerTrig::new(&m.eta);
+    let mut state = model.initial_state(
+        PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot),
+        preset.vehicle().hover_thrust(),
+    );
+    let (n, _) = allocations(|| {
+        for k in 0..100u64 {
+            // An infeasible yaw request every other step exercises the prioritized branch.
+            let yaw = if k % 2 == 0 { 0.01 } else { 1.0 };
+            let act = model.actuate(&trig, 5.0, &Vector3::new(0.01, 0.0, yaw));
+            let w = wind.sample(k, k as f64 * 1e-3);
+            state = model.step(&state, &act, &w, &Wrench::default(), 1e-3);
+        }
+        wind.reset();
+    });
+    assert!(state.is_finite());
+    assert_eq!(n, 0, "{n} allocations in 100 rotor-plant steps");
 }

@@ -1,4 +1,4 @@
-//! The baseline: integral backstepping (Bouabdallah & Siegwart, IROS 2007; control.md §5, S23).
+//! The baseline: integral backstepping (Bouabdallah & Siegwart, IROS 2007; docs/control.md §5, S23).
 //!
 //! | code | paper | meaning | unit |
 //! | --- | --- | --- | --- |
@@ -17,14 +17,14 @@
 //! τφ = Ixx v_φ − (Iyy − Izz) θ̇ψ̇, τθ = Iyy v_θ − (Izz − Ixx) φ̇ψ̇, τψ = Izz v_ψ − (Ixx − Iyy) φ̇θ̇,
 //! sent to the plant as generalised torques through the same actuator (S9).
 
-use super::integrator::Integrator;
+use super::integrator::{IntegralAction, Integrator};
 use super::inversion::position_command;
 use super::{
     check_position_inputs, AttitudeController, AttitudeInput, CommandLimits, PositionCommand,
     PositionController,
 };
 use crate::control::reference::THRUST_DIVISOR_FLOOR;
-use crate::error::{check, ConfigError, ControlError};
+use crate::error::{check, ControlError, ParamError};
 use crate::model::kinematics::wrap_angle;
 use crate::model::{Measurement, VehicleParams};
 use crate::path::PathSample;
@@ -45,12 +45,15 @@ pub struct AxisGains {
 }
 
 impl AxisGains {
-    /// From `[c1, c2, lambda]`, validated (key `key`).
-    pub fn new(key: &str, g: [f64; 3]) -> Result<Self, ConfigError> {
+    /// From `[c1, c2, lambda]` of the coordinate `name` (`z`, `phi`), validated.
+    ///
+    /// # Errors
+    /// c₁ or c₂ not > 0, λ < 0, or not finite; the parameter is named `name[i]`.
+    pub fn new(name: &str, g: [f64; 3]) -> Result<Self, ParamError> {
         Ok(Self {
-            c1: check::positive(&format!("{key}[0]"), g[0])?,
-            c2: check::positive(&format!("{key}[1]"), g[1])?,
-            lambda: check::non_negative(&format!("{key}[2]"), g[2])?,
+            c1: check::positive(&format!("{name}[0]"), g[0])?,
+            c2: check::positive(&format!("{name}[1]"), g[1])?,
+            lambda: check::non_negative(&format!("{name}[2]"), g[2])?,
         })
     }
 
@@ -82,7 +85,7 @@ impl AxisGains {
 
 /// The gains (c₁, c₂, λ) whose feedback (S23) is (k_p, k_d, k_i): the real root c₁ ∈ (0, k_d)
 /// of c₁³ − 2k_d c₁² + (k_d² + k_p − 1) c₁ + k_i − (k_p − 1) k_d = 0 with c₂ = k_d − c₁ > 0 and
-/// λ = k_i / c₂ ≥ 0, the smallest c₁ if several (control.md §5). `None` if there is none.
+/// λ = k_i / c₂ ≥ 0, the smallest c₁ if several (docs/control.md §5). `None` if there is none.
 pub fn gain_match(k_p: f64, k_d: f64, k_i: f64) -> Option<AxisGains> {
     let f = |c: f64| {
         c * c * c - 2.0 * k_d * c * c + (k_d * k_d + k_p - 1.0) * c + k_i - (k_p - 1.0) * k_d
@@ -132,7 +135,7 @@ pub struct BacksteppingGains {
 }
 
 impl Default for BacksteppingGains {
-    /// The gain-matched defaults of control.md §5 (same linear feedback at hover as the default
+    /// The gain-matched defaults of docs/control.md §5 (same linear feedback at hover as the default
     /// cascade at Δt = 0.05 s), as tabled there.
     fn default() -> Self {
         Self {
@@ -148,12 +151,18 @@ impl Default for BacksteppingGains {
 
 impl BacksteppingGains {
     /// The position gains [x, y, z], validated; λ = 0 without integral action.
-    pub fn position(&self, integral: bool) -> Result<[AxisGains; 3], ConfigError> {
+    ///
+    /// # Errors
+    /// The first bad gain, named `x[1]` etc.
+    pub fn position(&self, integral: bool) -> Result<[AxisGains; 3], ParamError> {
         axes([("x", self.x), ("y", self.y), ("z", self.z)], integral)
     }
 
     /// The attitude gains [φ, θ, ψ], validated; λ = 0 without integral action.
-    pub fn attitude(&self, integral: bool) -> Result<[AxisGains; 3], ConfigError> {
+    ///
+    /// # Errors
+    /// The first bad gain, named `phi[1]` etc.
+    pub fn attitude(&self, integral: bool) -> Result<[AxisGains; 3], ParamError> {
         axes(
             [("phi", self.phi), ("theta", self.theta), ("psi", self.psi)],
             integral,
@@ -161,10 +170,10 @@ impl BacksteppingGains {
     }
 }
 
-fn axes(named: [(&str, [f64; 3]); 3], integral: bool) -> Result<[AxisGains; 3], ConfigError> {
+fn axes(named: [(&str, [f64; 3]); 3], integral: bool) -> Result<[AxisGains; 3], ParamError> {
     let mut out = [AxisGains::default(); 3];
     for (slot, (name, values)) in out.iter_mut().zip(named) {
-        let g = AxisGains::new(&format!("controller.backstepping.{name}"), values)?;
+        let g = AxisGains::new(name, values)?;
         *slot = if integral { g } else { g.without_integral() };
     }
     Ok(out)
@@ -182,21 +191,23 @@ pub struct BacksteppingPosition {
 
 impl BacksteppingPosition {
     /// The position part for the design `vehicle`, updated every `step` = Δt [s].
+    ///
+    /// # Errors
+    /// A bad gain (`x[1]`, …), `step` not > 0 (`step`); bad vehicle or limits with their keys.
     pub fn new(
         vehicle: &VehicleParams,
         gains: &BacksteppingGains,
         limits: &CommandLimits,
         step: f64,
-        integral_action: bool,
-        anti_windup: bool,
-    ) -> Result<Self, ConfigError> {
+        integral: IntegralAction,
+    ) -> Result<Self, ParamError> {
         vehicle.validate()?;
         limits.validate()?;
         Ok(Self {
             vehicle: *vehicle,
-            gains: gains.position(integral_action)?,
+            gains: gains.position(integral.enabled())?,
             limits: *limits,
-            chi: Integrator::new("timing.position_step_s", step, integral_action, anti_windup)?,
+            chi: Integrator::new(step, integral)?,
         })
     }
 
@@ -233,7 +244,7 @@ impl PositionController for BacksteppingPosition {
         let cos_tilt = m.eta[0].cos() * m.eta[1].cos();
         let (thrust, thrust_limited) = self.limits.clamp_thrust(mass * (g + v.z) / cos_tilt);
         // The floor guards the division when a downward step asks for near free fall
-        // (control.md §5); `f64::max` would turn a NaN thrust into the floor, so a NaN is kept.
+        // (docs/control.md §5); `f64::max` would turn a NaN thrust into the floor, so a NaN is kept.
         let divisor = if thrust.is_nan() {
             thrust
         } else {
@@ -250,7 +261,7 @@ impl PositionController for BacksteppingPosition {
             self.limits.tilt_max,
         )?;
         // χ after the control of this sample; anti-windup freezes χx, χy at the tilt limit and
-        // χz at the thrust limit (control.md §2).
+        // χz at the thrust limit (docs/control.md §2).
         self.chi.advance(&e1, command.limited_axes());
         Ok(command)
     }
@@ -267,23 +278,20 @@ pub struct BacksteppingAttitude {
 
 impl BacksteppingAttitude {
     /// The attitude part for the design `vehicle`, updated every `h_att` [s].
+    ///
+    /// # Errors
+    /// A bad gain (`phi[1]`, …), `h_att` not > 0 (`step`); a bad vehicle with its keys.
     pub fn new(
         vehicle: &VehicleParams,
         gains: &BacksteppingGains,
         h_att: f64,
-        integral_action: bool,
-        anti_windup: bool,
-    ) -> Result<Self, ConfigError> {
+        integral: IntegralAction,
+    ) -> Result<Self, ParamError> {
         vehicle.validate()?;
         Ok(Self {
             inertia: vehicle.inertia,
-            gains: gains.attitude(integral_action)?,
-            chi: Integrator::new(
-                "timing.attitude_step_s",
-                h_att,
-                integral_action,
-                anti_windup,
-            )?,
+            gains: gains.attitude(integral.enabled())?,
+            chi: Integrator::new(h_att, integral)?,
         })
     }
 
@@ -326,7 +334,7 @@ impl AttitudeController for BacksteppingAttitude {
                 what: "tau_eta",
             });
         }
-        // Anti-windup (control.md §2): χ_i frozen while the actuator clamps body torque i.
+        // Anti-windup (docs/control.md §2): χ_i frozen while the actuator clamps body torque i.
         self.chi.advance(&e1, input.torque_saturated);
         Ok(tau)
     }

@@ -1,15 +1,13 @@
 //! Disturbances on the six degrees of freedom (S10): the paper's gusts Ax, Ay, Az (forces,
 //! inertial frame) and Ap, Aq, Ar (torques, body frame).
 //!
-//! Times are integer plant-step counts (simulation.md): a step with onset step n acts on plant
+//! Times are integer plant-step counts (docs/simulation.md): a step with onset step n acts on plant
 //! steps k ≥ n; a value is held over a plant step at its value at t_k.
 
 use nalgebra::Vector3;
 
 /// One of the six disturbance channels.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "snake_case"))]
 pub enum Channel {
     /// Force along inertial x, Ax [N].
     ForceX,
@@ -24,6 +22,14 @@ pub enum Channel {
     /// Torque about body z, Ar [N·m].
     TorqueZ,
 }
+crate::error::word_enum!(Channel {
+    ForceX = "force_x",
+    ForceY = "force_y",
+    ForceZ = "force_z",
+    TorqueX = "torque_x",
+    TorqueY = "torque_y",
+    TorqueZ = "torque_z",
+});
 
 /// The time profile of a disturbance, with its times as plant-step counts.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -21,13 +21,12 @@
 
 use super::dare::{solve_dare, DareError};
 use super::prediction::prediction_matrices;
-use crate::error::{check, ConfigError, ControlError, Rule};
+use crate::error::{check, ControlError, ParamError, Rule};
+use crate::qp::QpProblem;
 use nalgebra::{Cholesky, DMatrix, DVector};
 
 /// `controller.esspc.terminal`: the terminal weight P of (S16).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
 pub enum Terminal {
     /// The stabilising DARE solution for (A, B_hover, Q, R) (S18).
     #[default]
@@ -35,15 +34,17 @@ pub enum Terminal {
     /// P = 0 (literally paper (40)).
     None,
 }
+crate::error::word_enum!(Terminal {
+    Dare = "dare",
+    None = "none",
+});
 
 /// Largest horizon accepted (the prediction matrices grow as N2 · Nu).
 pub const MAX_HORIZON: usize = 500;
 
 /// The design of one axis.
 #[derive(Debug, Clone, PartialEq)]
-pub struct AxisDesign<'a> {
-    /// Key prefix for error messages, e.g. `controller.esspc.height`.
-    pub key: &'a str,
+pub struct AxisDesign {
     /// Δt [s].
     pub step: f64,
     /// Keep the integral state σ (3 states) or not (2 states).
@@ -82,21 +83,24 @@ pub struct AxisMpc {
 
 impl AxisMpc {
     /// Builds the axis: A, b, Q, P (DARE or 0), F, G₀, H₀, L₀.
-    pub fn new(d: &AxisDesign) -> Result<Self, ConfigError> {
-        let key = |k: &str| format!("{}.{k}", d.key);
+    ///
+    /// # Errors
+    /// `horizon` outside [1, [`MAX_HORIZON`]], `control_horizon` outside [1, horizon], or a
+    /// DARE without a stabilising solution (parameter `terminal`).
+    pub fn new(d: &AxisDesign) -> Result<Self, ParamError> {
         check::count_in(
-            &key("horizon"),
+            "horizon",
             d.horizon,
             1,
             MAX_HORIZON,
             "the largest supported horizon",
         )?;
         check::count_in(
-            &key("control_horizon"),
+            "control_horizon",
             d.control_horizon,
             1,
             d.horizon,
-            &key("horizon"),
+            "horizon",
         )?;
         let n = if d.integral { 3 } else { 2 };
         let dt = d.step;
@@ -121,14 +125,13 @@ impl AxisMpc {
                              {spectral_radius:.6})"
                         ),
                     };
-                    ConfigError::new(
-                        "controller.esspc.terminal",
+                    ParamError::new(
+                        "terminal",
                         Rule::Other(format!(
-                            "the DARE of {} {why} for q = {:?}, r = {r} and the model's \
-                             B = {} (from the vehicle and timing.position_step_s); check the \
+                            "the DARE {why} for q = {:?}, r = {r} and the model's \
+                             B = {} (from the vehicle and the position step); check the \
                              weights (position and velocity > 0) and the vehicle's parameters, \
                              or use terminal = \"none\"",
-                            d.key,
                             &d.q[..n],
                             crate::error::show(&d.b_hover)
                         )),
@@ -170,6 +173,39 @@ impl AxisMpc {
             work: DMatrix::zeros(nu, nu),
             rhs: DMatrix::zeros(nu, 2),
         })
+    }
+
+    /// Nu, the number of free moves.
+    pub fn control_horizon(&self) -> usize {
+        self.h0.nrows()
+    }
+
+    /// Writes this axis's part of the condensed QP (S30) into `problem`: the block
+    /// β² H₀ + r I of H at rows and columns `offset…offset + Nu`, and β L₀ x into f there. This
+    /// is (S30)'s H = 2 (GᵀQ̄G + R̄) and f = 2 GᵀQ̄F x halved, which changes no minimiser: with no
+    /// active row the QP gives exactly the moves of [`Self::first_moves`].
+    pub fn fill_qp(&self, beta: f64, x: &[f64], problem: &mut QpProblem, offset: usize) {
+        let n = self.states();
+        let nu = self.h0.nrows();
+        let beta2 = beta * beta;
+        for j in 0..nu {
+            for i in j..nu {
+                let mut v = beta2 * self.h0[(i, j)];
+                if i == j {
+                    v += self.r;
+                }
+                problem.set_hessian(offset + i, offset + j, v);
+            }
+        }
+        let f = problem.linear_mut();
+        for (i, fi) in f[offset..offset + nu].iter_mut().enumerate() {
+            let acc: f64 = x[..n]
+                .iter()
+                .enumerate()
+                .map(|(c, xc)| self.l0[(i, c)] * xc)
+                .sum();
+            *fi = beta * acc;
+        }
     }
 
     /// Number of states n (3 with integral action, 2 without).

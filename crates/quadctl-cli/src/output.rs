@@ -3,96 +3,11 @@
 //! times, which it does not (`docs/simulation.md`).
 
 use anyhow::{Context, Result};
-use quadctl::metrics::{ControlTime, Metrics};
+use quadctl::metrics::{ControlTime, Metrics, MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
-use quadctl::sim::{RunOutput, Termination, TraceRow};
-use serde::Serialize;
+use quadctl::sim::{RunOutput, Termination};
 use std::fmt::Write as _;
 use std::path::Path;
-
-/// The columns of `trace.csv`: the normative ones (`docs/simulation.md`), in order, then ours.
-pub const TRACE_COLUMNS: [&str; 36] = [
-    "t_s",
-    "x_m",
-    "y_m",
-    "z_m",
-    "vx_m_s",
-    "vy_m_s",
-    "vz_m_s",
-    "phi_rad",
-    "theta_rad",
-    "psi_rad",
-    "p_rad_s",
-    "q_rad_s",
-    "r_rad_s",
-    "x_ref_m",
-    "y_ref_m",
-    "z_ref_m",
-    "phi_ref_rad",
-    "theta_ref_rad",
-    "psi_ref_rad",
-    "thrust_cmd_n",
-    "tau_phi_cmd_n_m",
-    "tau_theta_cmd_n_m",
-    "tau_psi_cmd_n_m",
-    "thrust_n",
-    "tau_x_n_m",
-    "tau_y_n_m",
-    "tau_z_n_m",
-    "phi_cmd_rad",
-    "theta_cmd_rad",
-    "psi_cmd_rad",
-    // Beyond the normative columns:
-    "vx_ref_m_s",
-    "vy_ref_m_s",
-    "vz_ref_m_s",
-    "actuator_saturated",
-    "thrust_limited",
-    "tilt_limited",
-];
-
-/// The numbers of one row, in [`TRACE_COLUMNS`] order.
-pub fn row_values(r: &TraceRow) -> [f64; 36] {
-    let flag = |b: bool| if b { 1.0 } else { 0.0 };
-    [
-        r.t,
-        r.position.x,
-        r.position.y,
-        r.position.z,
-        r.velocity.x,
-        r.velocity.y,
-        r.velocity.z,
-        r.eta.x,
-        r.eta.y,
-        r.eta.z,
-        r.body_rate.x,
-        r.body_rate.y,
-        r.body_rate.z,
-        r.position_ref.x,
-        r.position_ref.y,
-        r.position_ref.z,
-        r.eta_ref.x,
-        r.eta_ref.y,
-        r.eta_ref.z,
-        r.thrust_cmd,
-        r.torque_cmd.x,
-        r.torque_cmd.y,
-        r.torque_cmd.z,
-        r.thrust,
-        r.torque_body.x,
-        r.torque_body.y,
-        r.torque_body.z,
-        r.eta_cmd.x,
-        r.eta_cmd.y,
-        r.eta_cmd.z,
-        r.velocity_ref.x,
-        r.velocity_ref.y,
-        r.velocity_ref.z,
-        flag(r.actuator_saturated),
-        flag(r.thrust_limited),
-        flag(r.tilt_limited),
-    ]
-}
 
 /// Shortest text that reads back to the same f64: plain decimal in a readable range, else
 /// scientific (Rust's `{}` and `{:e}` are both shortest round-trip).
@@ -105,19 +20,20 @@ pub fn write_number(out: &mut String, x: f64) {
     }
 }
 
-/// Writes `trace.csv`: every `log_every`-th row and always the last.
-pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64) -> Result<()> {
+/// Writes `trace.csv`: the run's columns ([`RunOutput::trace_columns`]), every `log_every`-th
+/// row and always the last.
+pub fn write_trace(path: &Path, run: &RunOutput, log_every: u64) -> Result<()> {
     let file =
         std::fs::File::create(path).with_context(|| format!("cannot create {}", path.display()))?;
     let mut w = csv::Writer::from_writer(std::io::BufWriter::with_capacity(1 << 20, file));
-    w.write_record(TRACE_COLUMNS)?;
-    let mut fields: Vec<String> = vec![String::with_capacity(24); TRACE_COLUMNS.len()];
-    let last = rows.len().saturating_sub(1);
-    for (i, r) in rows.iter().enumerate() {
-        if i % log_every.max(1) as usize != 0 && i != last {
-            continue;
-        }
-        for (field, v) in fields.iter_mut().zip(row_values(r)) {
+    let columns = run.trace_columns();
+    w.write_record(columns.names())?;
+    let mut fields: Vec<String> = vec![String::with_capacity(24); columns.len()];
+    let mut values = Vec::with_capacity(columns.len());
+    for r in run.trace.logged_rows(log_every) {
+        values.clear();
+        columns.extend_row(r, &mut values);
+        for (field, &v) in fields.iter_mut().zip(&values) {
             field.clear();
             write_number(field, v);
         }
@@ -128,88 +44,18 @@ pub fn write_trace(path: &Path, rows: &[TraceRow], log_every: u64) -> Result<()>
     Ok(())
 }
 
-/// `termination` in `metrics.json`.
-#[derive(Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
-enum TerminationJson {
-    Completed,
-    Diverged {
-        reason: &'static str,
-        t_s: f64,
-        detail: String,
-    },
-    ControllerError {
-        t_s: f64,
-        detail: String,
-    },
-}
-
-/// `metrics.json`.
-#[derive(Serialize)]
-struct MetricsFile<'a> {
-    scenario: &'a str,
-    controller: &'a str,
-    termination: TerminationJson,
-    #[serde(flatten)]
-    metrics: &'a Metrics,
-}
-
-/// The JSON text of `metrics.json`.
+/// The JSON text of `metrics.json` ([`MetricsFile`]).
 pub fn metrics_json(
     scenario: &Scenario,
     termination: &Termination,
     metrics: &Metrics,
 ) -> Result<String> {
-    let termination = match termination {
-        Termination::Completed => TerminationJson::Completed,
-        Termination::Diverged { reason, t, detail } => TerminationJson::Diverged {
-            reason: reason.name(),
-            t_s: *t,
-            detail: detail.clone(),
-        },
-        Termination::ControllerError { t, cause } => TerminationJson::ControllerError {
-            t_s: *t,
-            detail: cause.to_string(),
-        },
-    };
-    let file = MetricsFile {
-        scenario: &scenario.name,
-        controller: scenario.controller.kind().name(),
-        termination,
-        metrics,
-    };
-    Ok(serde_json::to_string_pretty(&file)? + "\n")
+    Ok(MetricsFile::new(scenario, termination, metrics).to_json()?)
 }
 
-/// How many updates of each loop were timed.
-#[derive(Serialize)]
-struct TimedUpdates {
-    position: usize,
-    attitude: usize,
-}
-
-/// `timing.json`.
-#[derive(Serialize)]
-struct TimingFile<'a> {
-    scenario: &'a str,
-    controller: &'a str,
-    control_time_us: &'a ControlTime,
-    timed_updates: TimedUpdates,
-}
-
-/// The JSON text of `timing.json`: median and p99 of one position / attitude update [µs] and
-/// how many updates were timed.
+/// The JSON text of `timing.json` ([`TimingFile`]).
 pub fn timing_json(scenario: &Scenario, run: &RunOutput, times: &ControlTime) -> Result<String> {
-    let file = TimingFile {
-        scenario: &scenario.name,
-        controller: scenario.controller.kind().name(),
-        control_time_us: times,
-        timed_updates: TimedUpdates {
-            position: run.control_times.position_us.len(),
-            attitude: run.control_times.attitude_us.len(),
-        },
-    };
-    Ok(serde_json::to_string_pretty(&file)? + "\n")
+    Ok(TimingFile::new(scenario, run, times).to_json()?)
 }
 
 /// The TOML text of the resolved scenario (every default written out).
@@ -229,11 +75,7 @@ pub fn write_run(
     times: &ControlTime,
 ) -> Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
-    write_trace(
-        &dir.join("trace.csv"),
-        &run.trace.rows,
-        scenario.simulation.log_every,
-    )?;
+    write_trace(&dir.join("trace.csv"), run, scenario.simulation.log_every)?;
     let write = |name: &str, text: String| {
         let p = dir.join(name);
         std::fs::write(&p, text).with_context(|| format!("cannot write {}", p.display()))
@@ -283,25 +125,5 @@ mod tests {
         let mut s = String::new();
         write_number(&mut s, f64::NAN);
         assert_eq!(s, "NaN");
-    }
-
-    #[test]
-    fn a_controller_error_is_its_own_termination_in_metrics_json() {
-        let scenario = crate::load::load("circle", &[]).unwrap();
-        let termination = Termination::ControllerError {
-            t: 0.1,
-            cause: quadctl::ControlError::NotPositiveDefinite {
-                controller: "E-SSPC position",
-                what: "beta^2 H0 + R",
-            },
-        };
-        let json = metrics_json(&scenario, &termination, &Metrics::default()).unwrap();
-        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
-        assert_eq!(v["termination"]["kind"], "controller_error");
-        assert_eq!(v["termination"]["t_s"], 0.1);
-        assert_eq!(
-            v["termination"]["detail"],
-            "E-SSPC position: `beta^2 H0 + R` is not positive definite"
-        );
     }
 }

@@ -1,14 +1,13 @@
 //! `quadctl.Scenario`: a validated scenario, from a built-in name or a TOML file, with overrides
 //! that take the same keys and give the same errors as the CLI's `--set`.
 
-use crate::error::{from_input, scenario_error};
+use crate::error::{from_load, scenario_error};
 use crate::guard::catch;
-use crate::load::{self, Source};
-use crate::output;
 use crate::values;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
+use quadctl::scenario::load::{self, Source};
 use quadctl::scenario::Scenario;
 use std::path::PathBuf;
 
@@ -51,7 +50,7 @@ impl PyScenario {
                 overrides,
                 scenario,
             }),
-            Err(e) => Err(from_input(py, &e, &overrides)),
+            Err(e) => Err(from_load(py, e)),
         }
     }
 
@@ -100,7 +99,7 @@ impl PyScenario {
         };
         let spec = spec.to_string();
         let source = py.detach(move || catch(move || load::read_source(&spec)))?;
-        let source = source.map_err(|e| from_input(py, &e, &[]))?;
+        let source = source.map_err(|e| from_load(py, e))?;
         Self::parse(py, source.name, source.text, Vec::new())
     }
 
@@ -125,14 +124,14 @@ impl PyScenario {
         self.with_assignments(py, more)
     }
 
-    /// The scenario as TOML, every default written out (what the CLI writes as
-    /// `scenario.toml`: loading it again gives the same scenario).
+    /// The scenario as TOML, every default written out (the body of the CLI's `scenario.toml`:
+    /// loading it again gives the same scenario).
     ///
     /// # Errors
     /// `RuntimeError` if the scenario cannot be serialised (not expected).
     fn to_toml(&self) -> PyResult<String> {
-        catch(|| output::scenario_toml(&self.scenario))?
-            .map_err(|e| PyRuntimeError::new_err(format!("{e:#}")))
+        catch(|| toml::to_string(&self.scenario.resolved()))?
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot write the scenario as TOML: {e}")))
     }
 
     /// The scenario's `name`.
@@ -144,7 +143,7 @@ impl PyScenario {
     /// The controller the scenario runs (`controller.kind`: `"mpc-hinf"` or `"backstepping"`).
     #[getter]
     fn controller(&self) -> &'static str {
-        self.scenario.controller.kind.name()
+        self.scenario.controller.kind().name()
     }
 
     /// The overrides applied so far, as `(key, TOML value text)` pairs in order.

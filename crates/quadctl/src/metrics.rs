@@ -15,7 +15,14 @@
 //! | IADU | Σ \|u(k) − u(k−1)\| over the commanded U1 (after the controller's clamp) and τηa |
 //! | saturation fractions | plant steps with an actuator clamp; position updates with the thrust / tilt limit |
 //!
-//! [`control_time`] gives the median and 99th percentile of one position / attitude update [µs].
+//! [`control_time`] gives the median and 99th percentile of one position / attitude update [µs];
+//! [`file`] (feature `serde`) writes `metrics.json` and `timing.json`.
+
+#[cfg(feature = "serde")]
+pub mod file;
+
+#[cfg(feature = "serde")]
+pub use file::{MetricsFile, TerminationRecord, TimingFile};
 
 use crate::analysis::Window;
 use crate::sim::{ControlTimes, Trace, TraceRow};

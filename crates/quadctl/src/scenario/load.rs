@@ -24,7 +24,15 @@ use std::path::Path;
 pub struct LoadError {
     /// The file (or built-in name, or `--set`) the problem is in.
     pub source: String,
-    /// What is wrong, naming the key and the rule.
+    /// The dotted key path of the problem in the scenario file's spelling (`plant.mass_scale`,
+    /// `disturbance[2].value`, `initial.position_m[2]`); `None` for a problem with the source as
+    /// a whole (not found, unreadable, not TOML, an override that is not `KEY=VALUE`).
+    pub key: Option<String>,
+    /// What is wrong, with the offending value (`must be > 0, got -1`), without the key.
+    pub rule: String,
+    /// The `KEY=VALUE` assignment that wrote the bad value, if one did.
+    pub set: Option<String>,
+    /// The whole message: `KEY: RULE`, then `(set by --set KEY=VALUE)` if an assignment wrote it.
     pub message: String,
 }
 
@@ -36,10 +44,27 @@ impl fmt::Display for LoadError {
     }
 }
 
+/// A problem with the source as a whole (no key).
 fn error(source: &str, message: impl Into<String>) -> LoadError {
+    let message = message.into();
     LoadError {
         source: source.to_string(),
-        message: message.into(),
+        key: None,
+        rule: message.clone(),
+        set: None,
+        message,
+    }
+}
+
+/// A problem at `key`: the message is `KEY: RULE`.
+fn at_key(source: &str, key: &str, rule: impl Into<String>) -> LoadError {
+    let rule = rule.into();
+    LoadError {
+        source: source.to_string(),
+        key: Some(key.to_string()),
+        message: format!("{key}: {rule}"),
+        rule,
+        set: None,
     }
 }
 
@@ -172,15 +197,22 @@ fn apply_set(doc: &mut toml::Table, assignment: &str) -> Result<(), LoadError> {
         .split_once('=')
         .ok_or_else(|| error(&source, "expected KEY=VALUE, e.g. plant.mass_scale=1.3"))?;
     let key = key.trim();
+    // Past this point the problem is with this key, written by this assignment; the message
+    // says it in its own words.
+    let key_error = |source: &str, message: String| LoadError {
+        key: Some(key.to_string()),
+        set: Some(assignment.to_string()),
+        ..error(source, message)
+    };
     let path = parse_key_path(key).ok_or_else(|| {
-        error(
+        key_error(
             &source,
             format!("`{key}` is not a dotted key path (e.g. controller.hinf.w1 or disturbance[0].value)"),
         )
     })?;
     let value = parse_value(raw.trim());
     let (Segment::Key(first), rest) = (&path[0], &path[1..]) else {
-        return Err(error(&source, "a key path starts with a key"));
+        return Err(key_error(&source, "a key path starts with a key".to_string()));
     };
     if rest.is_empty() {
         doc.insert(first.clone(), value);
@@ -196,7 +228,7 @@ fn apply_set(doc: &mut toml::Table, assignment: &str) -> Result<(), LoadError> {
             Segment::Key(k) => {
                 let table = here
                     .as_table_mut()
-                    .ok_or_else(|| error(&source, format!("`{walked}` is not a table")))?;
+                    .ok_or_else(|| key_error(&source, format!("`{walked}` is not a table")))?;
                 walked.push('.');
                 walked.push_str(k);
                 if last {
@@ -210,11 +242,11 @@ fn apply_set(doc: &mut toml::Table, assignment: &str) -> Result<(), LoadError> {
             Segment::Index(n) => {
                 let array = here
                     .as_array_mut()
-                    .ok_or_else(|| error(&source, format!("`{walked}` is not an array")))?;
+                    .ok_or_else(|| key_error(&source, format!("`{walked}` is not an array")))?;
                 let len = array.len();
                 walked.push_str(&format!("[{n}]"));
                 let slot = array.get_mut(*n).ok_or_else(|| {
-                    error(
+                    key_error(
                         &source,
                         format!("`{walked}`: index {n} is out of range (the array has {len} element(s))"),
                     )
@@ -277,8 +309,9 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
     for s in sets {
         apply_set(&mut doc, s)?;
     }
-    let with_set = |key: &str, message: String| {
+    let with_set = |mut e: LoadError| {
         // A `--set` whose key is this key, or lies inside or around it, is named too.
+        let key = e.key.as_deref().unwrap_or_default();
         let from_set = sets.iter().find(|s| {
             s.split_once('=').is_some_and(|(k, _)| {
                 let k = normalise(k);
@@ -288,10 +321,11 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
                         || key.starts_with(&format!("{k}.")))
             })
         });
-        match from_set {
-            Some(s) => error(name, format!("{message} (set by --set {s})")),
-            None => error(name, message),
+        if let Some(s) = from_set {
+            e.message = format!("{} (set by --set {s})", e.message);
+            e.set = Some(s.clone());
         }
+        e
     };
     let document = toml::Value::Table(doc);
     let scenario: Scenario = serde_path_to_error::deserialize(document.clone()).map_err(|e| {
@@ -302,7 +336,7 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
         if key.is_empty() {
             error(name, rule)
         } else {
-            with_set(&key, format!("{key}: {rule}"))
+            with_set(at_key(name, &key, rule))
         }
     })?;
     // serde fills a struct from an array as readily as from a table (`plant = [2.0]` would set
@@ -310,14 +344,15 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
     let resolved = toml::Value::try_from(&scenario)
         .map_err(|e| error(name, format!("cannot check the scenario's tables: {e}")))?;
     if let Some((key, found)) = table_shape_mismatch(&document, &resolved, "") {
-        return Err(with_set(
+        return Err(with_set(at_key(
+            name,
             &key,
-            format!("{key}: must be a table, got {found}"),
-        ));
+            format!("must be a table, got {found}"),
+        )));
     }
     scenario
         .build()
-        .map_err(|e| with_set(&e.key, e.to_string()))?;
+        .map_err(|e| with_set(at_key(name, &e.key, e.rule.to_string())))?;
     Ok(scenario)
 }
 
@@ -436,6 +471,46 @@ mod tests {
             )
             .unwrap()
         );
+    }
+
+    #[test]
+    fn errors_carry_the_key_the_rule_and_the_assignment() {
+        let set = |a: &str| load("circle", &[a.to_string()]).unwrap_err();
+        let e = set("plant.mass_scale=-1");
+        assert_eq!(e.key.as_deref(), Some("plant.mass_scale"));
+        assert_eq!(e.rule, "must be > 0, got -1");
+        assert_eq!(e.set.as_deref(), Some("plant.mass_scale=-1"));
+        assert_eq!(
+            e.message,
+            "plant.mass_scale: must be > 0, got -1 (set by --set plant.mass_scale=-1)"
+        );
+        let e = set("initial.position_m=[0, 0, \"x\"]");
+        assert_eq!(e.key.as_deref(), Some("initial.position_m[2]"));
+        assert!(e.rule.starts_with("invalid type: string \"x\""), "{e}");
+        let e = set("plant=[2.0]");
+        assert_eq!(e.key.as_deref(), Some("plant"));
+        assert_eq!(e.rule, "must be a table, got array");
+        // An assignment that cannot be applied names its key and itself.
+        let e = set("disturbance[9].value=1");
+        assert_eq!(e.key.as_deref(), Some("disturbance[9].value"));
+        assert_eq!(e.set.as_deref(), Some("disturbance[9].value=1"));
+        assert!(e.rule.contains("index 9 is out of range"), "{e}");
+        assert_eq!(e.rule, e.message);
+        // A problem with the source as a whole has no key.
+        let e = set("no equals sign");
+        assert_eq!((e.key, e.rule.as_str()), (None, e.message.as_str()));
+        let e = load("no-such-scenario", &[]).unwrap_err();
+        assert_eq!(e.key, None);
+        assert!(e.rule.starts_with("no such file"), "{e}");
+        let e = parse(
+            &Source {
+                name: "t".into(),
+                text: "name = \n".into(),
+            },
+            &[],
+        )
+        .unwrap_err();
+        assert_eq!((e.key, e.set), (None, None));
     }
 
     #[test]

@@ -11,26 +11,6 @@ mod run;
 mod scenario;
 mod values;
 
-// The CLI's scenario loading and output code, compiled into this crate as well: the CLI is a
-// binary without a library target, and the files are shared, not copied. They sit at the crate
-// root because `load.rs` names `crate::builtin`.
-//
-// SWITCH(core): when `quadctl::scenario::load` (the TOML + `--set` logic of
-// `quadctl-cli/src/load.rs` moved into the library, with a typed error carrying `key` and `rule`)
-// lands, use it instead of `load` and `builtin`, and drop `error::split_key_rule`.
-// SWITCH(cli): `TRACE_COLUMNS` and `row_values` belong in the library beside `TraceRow`
-// (`quadctl::sim::trace`), with the `log_every` row selection of `write_trace`, and
-// `metrics_json` beside `Metrics` (behind the `serde` feature); then use those and drop `output`.
-#[allow(dead_code)]
-#[path = "../../quadctl-cli/src/builtin.rs"]
-mod builtin;
-#[allow(dead_code)]
-#[path = "../../quadctl-cli/src/load.rs"]
-mod load;
-#[allow(dead_code)]
-#[path = "../../quadctl-cli/src/output.rs"]
-mod output;
-
 use pyo3::prelude::*;
 
 /// The native module `quadctl._quadctl`; `quadctl/__init__.py` re-exports its names.
@@ -38,15 +18,19 @@ use pyo3::prelude::*;
 fn _quadctl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("ScenarioError", py.get_type::<error::ScenarioError>())?;
-    m.add("TRACE_COLUMNS", output::TRACE_COLUMNS.to_vec())?;
+    m.add("TRACE_COLUMNS", quadctl::sim::TRACE_COLUMNS.to_vec())?;
     m.add(
         "BUILTIN_SCENARIOS",
-        builtin::BUILTIN.iter().map(|(n, _)| *n).collect::<Vec<_>>(),
+        quadctl::scenario::builtin::BUILTIN
+            .iter()
+            .map(|(n, _)| *n)
+            .collect::<Vec<_>>(),
     )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<run::PyRun>()?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
+    m.add_function(wrap_pyfunction!(run::time_simulation, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::scenario_from_parts, m)?)?;
     m.add_function(wrap_pyfunction!(guard::test_panic, m)?)?;
     Ok(())

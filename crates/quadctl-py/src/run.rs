@@ -3,14 +3,15 @@
 
 use crate::error::scenario_error;
 use crate::guard::catch;
-use crate::output::{self, TRACE_COLUMNS};
 use crate::scenario::{assignment, PyScenario};
-use numpy::{PyArray1, PyArrayMethods};
+use numpy::{PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyImportError, PyRuntimeError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList, PySlice};
+use pyo3::types::{PyDict, PyList};
+use quadctl::metrics::{self, MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
-use quadctl::sim::TraceRow;
+use quadctl::sim::{RunOutput, Trace, TraceColumns};
+use std::mem::MaybeUninit;
 
 /// The result of [`run`].
 #[pyclass(name = "Run", module = "quadctl", frozen)]
@@ -21,9 +22,14 @@ pub struct PyRun {
     /// The contents of `metrics.json` as a nested dict.
     #[pyo3(get)]
     metrics: Py<PyAny>,
+    /// The contents of `timing.json` (measured control times, not reproducible) as a dict.
+    #[pyo3(get)]
+    timing: Py<PyAny>,
     /// Column name → 1-D float64 numpy array, the rows `trace.csv` holds.
     #[pyo3(get)]
     trace: Py<PyDict>,
+    /// The trace's column names, in `trace.csv` order.
+    columns: Vec<&'static str>,
     /// The scenario as run (with the `controller` override, if one was given).
     #[pyo3(get)]
     scenario: Py<PyScenario>,
@@ -43,7 +49,7 @@ impl PyRun {
             ))
         })?;
         let kwargs = PyDict::new(py);
-        kwargs.set_item("columns", PyList::new(py, TRACE_COLUMNS)?)?;
+        kwargs.set_item("columns", PyList::new(py, &self.columns)?)?;
         pandas.call_method("DataFrame", (self.trace.bind(py),), Some(&kwargs))
     }
 
@@ -62,7 +68,7 @@ impl PyRun {
     fn rows(&self, py: Python<'_>) -> usize {
         self.trace
             .bind(py)
-            .get_item(TRACE_COLUMNS[0])
+            .get_item(self.columns[0])
             .ok()
             .flatten()
             .and_then(|a| a.len().ok())
@@ -74,9 +80,9 @@ impl PyRun {
 /// released.
 struct RunData {
     metrics_json: String,
-    /// The trace rows `trace.csv` holds, row-major: `rows` × `TRACE_COLUMNS.len()`.
-    table: Vec<f64>,
-    rows: usize,
+    timing_json: String,
+    /// The run itself: its trace is copied into numpy afterwards.
+    run: RunOutput,
 }
 
 /// Why [`simulate`] failed.
@@ -85,37 +91,62 @@ enum SimulateError {
     Output(String),
 }
 
-/// The rows `trace.csv` holds (every `log_every`-th and the last), row-major in
-/// [`TRACE_COLUMNS`] order: one allocation, written in sequence.
-///
-/// SWITCH(cli): the row selection is `output::write_trace`'s; take it from the library (with
-/// `TRACE_COLUMNS`) once it lives there.
-fn table(rows: &[TraceRow], log_every: u64) -> (Vec<f64>, usize) {
-    let every = log_every.max(1) as usize;
-    let last = rows.len().saturating_sub(1);
-    let selected = |i: usize| i.is_multiple_of(every) || i == last;
-    let n = (0..rows.len()).filter(|&i| selected(i)).count();
-    let mut table = Vec::with_capacity(n * TRACE_COLUMNS.len());
-    for (i, r) in rows.iter().enumerate() {
-        if selected(i) {
-            table.extend_from_slice(&output::row_values(r));
-        }
-    }
-    (table, n)
-}
-
 fn simulate(s: &Scenario) -> Result<RunData, SimulateError> {
     let mut sim = s.build().map_err(SimulateError::Config)?;
     let run = sim.run();
-    let m = quadctl::metrics::compute(&run.trace, &run.control_times);
-    let metrics_json = output::metrics_json(s, &run.termination, &m)
-        .map_err(|e| SimulateError::Output(format!("{e:#}")))?;
-    let (table, rows) = table(&run.trace.rows, s.simulation.log_every);
+    let m = metrics::compute(&run.trace);
+    let times = metrics::control_time(&run.control_times);
+    let output = |e: serde_json::Error| SimulateError::Output(e.to_string());
+    let metrics_json = MetricsFile::new(s, &run.termination, &m)
+        .to_json()
+        .map_err(output)?;
+    let timing_json = TimingFile::new(s, &run, &times)
+        .to_json()
+        .map_err(output)?;
     Ok(RunData {
         metrics_json,
-        table,
-        rows,
+        timing_json,
+        run,
     })
+}
+
+/// Rows transposed at a time by [`fill_columns`]: 256 rows of ~50 values (~100 kB) stay in
+/// the cache while each column's 2 kB run is written.
+const BLOCK_ROWS: usize = 256;
+
+/// Writes the rows `trace.csv` holds (every `log_every`-th and the last) into `table`, column
+/// after column (`columns.len()` columns of `n` values each; `n` is the logged row count), a
+/// block of rows at a time so that the writes run along the columns.
+fn fill_columns(
+    trace: &Trace,
+    columns: &TraceColumns,
+    log_every: u64,
+    n: usize,
+    table: &mut [MaybeUninit<f64>],
+) {
+    let width = columns.len();
+    let mut block: Vec<f64> = Vec::with_capacity(BLOCK_ROWS * width);
+    let mut rows = trace.logged_rows(log_every);
+    let mut start = 0;
+    loop {
+        block.clear();
+        for r in rows.by_ref().take(BLOCK_ROWS) {
+            columns.extend_row(r, &mut block);
+        }
+        let count = block.len() / width.max(1);
+        if count == 0 {
+            break;
+        }
+        for (c, column) in table.chunks_exact_mut(n).enumerate() {
+            for (slot, row) in column[start..start + count]
+                .iter_mut()
+                .zip(block.chunks_exact(width))
+            {
+                slot.write(row[c]);
+            }
+        }
+        start += count;
+    }
 }
 
 /// Runs `scenario` (with `controller.kind` set to `controller` if given) with the GIL released.
@@ -144,6 +175,7 @@ pub fn run(
         None => scenario.clone(),
     };
     let s = scenario.get().scenario.clone();
+    let log_every = s.simulation.log_every;
     let data = py.detach(move || catch(move || simulate(&s)))?;
     let data = match data {
         Ok(d) => d,
@@ -157,21 +189,129 @@ pub fn run(
         }
         Err(SimulateError::Output(e)) => return Err(PyRuntimeError::new_err(e)),
     };
-    let metrics = py
-        .import("json")?
-        .call_method1("loads", (data.metrics_json,))?;
+    let json = py.import("json")?;
+    let metrics = json.call_method1("loads", (data.metrics_json,))?;
+    let timing = json.call_method1("loads", (data.timing_json,))?;
     let termination = metrics.get_item("termination")?.call_method0("copy")?;
-    // One (rows, columns) array; the trace's columns are views of it (strided by one row).
-    let table = PyArray1::from_vec(py, data.table).reshape([data.rows, TRACE_COLUMNS.len()])?;
+
+    // The trace: one (columns, rows) array that numpy allocates (for a large array numpy asks
+    // the kernel for huge pages, so filling it costs a few page faults, not thousands), filled
+    // with the GIL released; each column is a contiguous view of one of its rows.
+    let trace_columns = data.run.trace_columns();
+    let names: Vec<&'static str> = trace_columns.names().collect();
+    let rows = data.run.trace.logged_rows(log_every).count();
+    // SAFETY: `new` leaves the data uninitialised; it is only written, through `MaybeUninit`
+    // slots, and `fill_columns` writes every element (each of the `names.len()` columns gets
+    // all `rows` logged rows) before Python can see the array (if it panicked, the array is
+    // dropped unseen).
+    let table = unsafe { PyArray2::<f64>::new(py, [names.len(), rows], false) };
+    {
+        // SAFETY: the array was created just above, C-contiguous with `names.len() * rows`
+        // elements, and no Python code has seen it yet, so this is the only reference to its
+        // data while it is filled.
+        let slice = unsafe {
+            std::slice::from_raw_parts_mut(
+                table.data().cast::<MaybeUninit<f64>>(),
+                names.len() * rows,
+            )
+        };
+        let run = data.run;
+        py.detach(move || {
+            catch(move || fill_columns(&run.trace, &trace_columns, log_every, rows, slice))
+        })?;
+    }
     let trace = PyDict::new(py);
-    let all = PySlice::full(py);
-    for (c, name) in TRACE_COLUMNS.iter().enumerate() {
-        trace.set_item(name, table.get_item((&all, c))?)?;
+    for (c, name) in names.iter().enumerate() {
+        trace.set_item(name, table.get_item(c)?)?;
     }
     Ok(PyRun {
         termination: termination.unbind(),
         metrics: metrics.unbind(),
+        timing: timing.unbind(),
         trace: trace.unbind(),
+        columns: names,
         scenario: scenario.unbind(),
     })
+}
+
+/// Measurement hook (`tools/python_speed.py`): the wall time [s] of what `quadctl run` does
+/// before it writes its files (build, run, metrics, control-time statistics), with the GIL
+/// released, so that `run` can be compared with it in one process.
+///
+/// # Errors
+/// `ScenarioError` if the scenario does not build; `RuntimeError` if Rust panicked.
+#[pyfunction]
+#[pyo3(name = "_time_simulation")]
+pub fn time_simulation(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyResult<f64> {
+    let s = scenario.get().scenario.clone();
+    let timed = py.detach(move || {
+        catch(move || {
+            let start = std::time::Instant::now();
+            let mut sim = s.build()?;
+            let run = sim.run();
+            let m = metrics::compute(&run.trace);
+            let times = metrics::control_time(&run.control_times);
+            std::hint::black_box((&m, &times));
+            drop(run);
+            Ok::<f64, quadctl::error::ConfigError>(start.elapsed().as_secs_f64())
+        })
+    })?;
+    timed.map_err(|e| scenario_error(py, e.to_string(), Some(e.key.clone()), e.rule.to_string()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use quadctl::sim::{ColumnGroup, BASE_COLUMNS};
+
+    /// A trace of `n` rows whose values differ from row to row.
+    fn trace(n: u64) -> Trace {
+        let mut scenario: Scenario =
+            toml::from_str(quadctl::scenario::builtin::find("circle").unwrap()).unwrap();
+        scenario.duration_s = n as f64 * 0.001;
+        let trace = scenario.build().unwrap().run().trace;
+        assert_eq!(trace.rows.len() as u64, n + 1);
+        trace
+    }
+
+    /// Column `c` of every logged row, read through `extend_row` one row at a time.
+    fn expected(trace: &Trace, columns: &TraceColumns, log_every: u64) -> Vec<Vec<f64>> {
+        let rows: Vec<Vec<f64>> = trace
+            .logged_rows(log_every)
+            .map(|r| {
+                let mut v = Vec::new();
+                columns.extend_row(r, &mut v);
+                v
+            })
+            .collect();
+        (0..columns.len())
+            .map(|c| rows.iter().map(|r| r[c]).collect())
+            .collect()
+    }
+
+    #[test]
+    fn columns_hold_the_logged_rows_across_blocks() {
+        const EXTRA: ColumnGroup = ColumnGroup {
+            names: &["t_twice"],
+            fill: |row, out| out[0] = 2.0 * row.t,
+        };
+        // 600 steps: more than two blocks of rows, with a partial last block.
+        let trace = trace(600);
+        for columns in [
+            TraceColumns::default(),
+            TraceColumns::new(&[BASE_COLUMNS, EXTRA]),
+        ] {
+            for log_every in [1, 7, 1000] {
+                let n = trace.logged_rows(log_every).count();
+                let mut table = vec![MaybeUninit::new(f64::NAN); n * columns.len()];
+                fill_columns(&trace, &columns, log_every, n, &mut table);
+                // SAFETY: every slot was initialised (to NaN, then to its value).
+                let table: Vec<f64> = table.iter().map(|v| unsafe { v.assume_init() }).collect();
+                let got: Vec<Vec<f64>> = table.chunks_exact(n).map(<[f64]>::to_vec).collect();
+                let want = expected(&trace, &columns, log_every);
+                // Bit for bit (the values include no NaN, so == is exact here).
+                assert_eq!(got, want, "log_every {log_every}, {} columns", columns.len());
+            }
+        }
+    }
 }

@@ -87,7 +87,14 @@ def test_unknown_name_and_bad_files(tmp_path):
     missing.write_text('name = "m"\nduration_s = 1.0\n')
     with pytest.raises(ScenarioError) as info:
         quadctl.Scenario.load(missing)
-    assert info.value.key == "path" and info.value.rule == "is required"
+    # A required key missing at the top: no key to name, the rule names it (as the CLI says).
+    assert info.value.key is None and info.value.rule == "missing field `path`"
+    inner = tmp_path / "p.toml"
+    inner.write_text('name = "p"\nduration_s = 1.0\n[path]\nkind = "pieces"\n')
+    with pytest.raises(ScenarioError) as info:
+        quadctl.Scenario.load(inner)
+    # Inside a table the key is the table's.
+    assert info.value.key == "path" and "`start_m` is required" in info.value.rule
 
 
 def test_wrong_argument_types_are_type_errors(circle):

@@ -22,23 +22,16 @@ def local_ray():
         ray.shutdown()
 
 
-def repeatable(metrics):
-    """The metrics without the measured wall-clock times."""
-    metrics = dict(metrics)
-    metrics.pop("control_time_us")
-    return metrics
-
-
 def test_runs_in_ray_tasks_equal_local_runs(local_ray):
     @ray.remote(max_retries=2)
     def fly(scenario):
-        return repeatable(quadctl.run(scenario).metrics)
+        return quadctl.run(scenario).metrics
 
     scenarios = [
         quadctl.Scenario.load("circle").with_values({"duration_s": 2.0, "plant.mass_scale": m})
         for m in (0.8, 1.0, 1.3)
     ]
     remote = ray.get([fly.remote(s) for s in scenarios])
-    local = [repeatable(quadctl.run(s).metrics) for s in scenarios]
+    local = [quadctl.run(s).metrics for s in scenarios]
     assert remote == local
     assert len({r["ise"]["z"] for r in remote}) == 3

@@ -1,4 +1,5 @@
-"""`quadctl.run` gives the CLI's metrics.json and trace.csv, number for number."""
+"""`quadctl.run` gives the CLI's metrics.json and trace.csv, number for number, and its
+timing.json's shape and counts."""
 
 import csv
 import json
@@ -9,9 +10,6 @@ import numpy as np
 import pytest
 
 import quadctl
-
-# Measured wall-clock times of the controller updates differ from run to run.
-NOT_REPEATABLE = {"control_time_us"}
 
 CASES = [
     ("circle", None, {}),
@@ -30,23 +28,27 @@ def cli_run(quadctl_bin, name, controller, values, out):
     assert done.returncode == 0, done.stderr
     with open(out / "metrics.json") as f:
         metrics = json.load(f)
+    with open(out / "timing.json") as f:
+        timing = json.load(f)
     with open(out / "trace.csv", newline="") as f:
         rows = list(csv.reader(f))
-    return metrics, rows[0], rows[1:]
+    return metrics, timing, rows[0], rows[1:]
 
 
 @pytest.mark.parametrize("name,controller,values", CASES)
 def test_metrics_and_trace_equal_the_cli(quadctl_bin, tmp_path, name, controller, values):
-    cli_metrics, header, rows = cli_run(quadctl_bin, name, controller, values, tmp_path)
+    cli_metrics, cli_timing, header, rows = cli_run(quadctl_bin, name, controller, values, tmp_path)
     sc = quadctl.Scenario.load(name).with_values(values)
     run = quadctl.run(sc, controller=controller)
 
     assert run.termination == cli_metrics["termination"] == {"kind": "completed"}
     assert run.metrics["controller"] == (controller or "mpc-hinf")
-    assert run.metrics.keys() == cli_metrics.keys()
-    for key in cli_metrics.keys() - NOT_REPEATABLE:
-        assert run.metrics[key] == cli_metrics[key], key
-    assert run.metrics["control_time_us"].keys() == cli_metrics["control_time_us"].keys()
+    assert run.metrics == cli_metrics
+    # timing.json: measured wall-clock times differ from run to run; what was timed does not.
+    assert run.timing.keys() == cli_timing.keys()
+    assert run.timing["timed_updates"] == cli_timing["timed_updates"]
+    assert run.timing["control_time_us"].keys() == cli_timing["control_time_us"].keys()
+    assert run.timing["control_time_us"]["position"]["median"] > 0
 
     assert header == quadctl.TRACE_COLUMNS
     assert list(run.trace) == header

@@ -37,6 +37,4 @@ def test_a_scenario_pickles_with_its_overrides():
     sc = quadctl.Scenario.load("circle").with_values({"duration_s": 1.0})
     back = pickle.loads(pickle.dumps(sc))
     assert back.to_toml() == sc.to_toml() and back.overrides == sc.overrides
-    a, b = quadctl.run(back).metrics, quadctl.run(sc).metrics
-    a.pop("control_time_us"), b.pop("control_time_us")
-    assert a == b
+    assert quadctl.run(back).metrics == quadctl.run(sc).metrics

@@ -180,14 +180,15 @@ impl TraceColumns {
 }
 
 impl Trace {
-    /// The rows a trace file holds: every `log_every`-th (0 counts as 1) and always the last.
+    /// The rows a trace file holds: those whose step is a multiple of `log_every` (0 counts as
+    /// 1) and always the last. Rows already thinned that way (`sim::ThinnedRows`) are all kept.
     pub fn logged_rows(&self, log_every: u64) -> impl Iterator<Item = &TraceRow> + '_ {
         let every = log_every.max(1);
         let last = self.rows.len().saturating_sub(1);
         self.rows
             .iter()
             .enumerate()
-            .filter(move |(i, _)| (*i as u64).is_multiple_of(every) || *i == last)
+            .filter(move |(i, r)| r.step.is_multiple_of(every) || *i == last)
             .map(|(_, r)| r)
     }
 }
@@ -301,6 +302,13 @@ mod tests {
         assert_eq!(steps(1), (0..10).collect::<Vec<_>>());
         assert_eq!(steps(0), steps(1));
         assert_eq!(steps(100), [0, 9]);
+        // Rows thinned already (steps 0, 4, 8 and the last, 9) are kept as they are.
+        let thinned = Trace {
+            rows: trace.logged_rows(4).copied().collect(),
+            plant_step: 0.001,
+        };
+        let kept: Vec<u64> = thinned.logged_rows(4).map(|r| r.step).collect();
+        assert_eq!(kept, [0, 4, 8, 9]);
         assert_eq!(Trace::default().logged_rows(5).count(), 0);
     }
 }

@@ -29,5 +29,10 @@ pub fn scenario_error(py: Python<'_>, message: String, key: Option<String>, rule
 
 /// The `ScenarioError` of a loader failure: the CLI's message, key and rule.
 pub fn from_load(py: Python<'_>, e: LoadError) -> PyErr {
-    scenario_error(py, e.to_string(), e.key, e.rule)
+    scenario_error(
+        py,
+        e.to_string(),
+        e.key().map(str::to_string),
+        e.rule().to_string(),
+    )
 }

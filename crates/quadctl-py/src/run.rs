@@ -100,9 +100,7 @@ fn simulate(s: &Scenario) -> Result<RunData, SimulateError> {
     let metrics_json = MetricsFile::new(s, &run.termination, &m)
         .to_json()
         .map_err(output)?;
-    let timing_json = TimingFile::new(s, &run, &times)
-        .to_json()
-        .map_err(output)?;
+    let timing_json = TimingFile::new(s, &run, &times).to_json().map_err(output)?;
     Ok(RunData {
         metrics_json,
         timing_json,
@@ -310,7 +308,12 @@ mod tests {
                 let got: Vec<Vec<f64>> = table.chunks_exact(n).map(<[f64]>::to_vec).collect();
                 let want = expected(&trace, &columns, log_every);
                 // Bit for bit (the values include no NaN, so == is exact here).
-                assert_eq!(got, want, "log_every {log_every}, {} columns", columns.len());
+                assert_eq!(
+                    got,
+                    want,
+                    "log_every {log_every}, {} columns",
+                    columns.len()
+                );
             }
         }
     }

@@ -201,8 +201,14 @@ mod tests {
         let times = crate::metrics::control_time(&run.control_times);
         let json = TimingFile::new(&scenario, &run, &times).to_json().unwrap();
         let v: serde_json::Value = serde_json::from_str(&json).unwrap();
-        assert_eq!(v["timed_updates"]["position"], run.control_times.position_us.len());
-        assert_eq!(v["timed_updates"]["attitude"], run.control_times.attitude_us.len());
+        assert_eq!(
+            v["timed_updates"]["position"],
+            run.control_times.position_us.len()
+        );
+        assert_eq!(
+            v["timed_updates"]["attitude"],
+            run.control_times.attitude_us.len()
+        );
         assert!(!run.control_times.position_us.is_empty());
         assert_eq!(v["scenario"], "circle");
         assert!(v["control_time_us"]["position"]["median"].as_f64().unwrap() > 0.0);

@@ -24,16 +24,23 @@ use std::path::Path;
 pub struct LoadError {
     /// The file (or built-in name, or `--set`) the problem is in.
     pub source: String,
-    /// The dotted key path of the problem in the scenario file's spelling (`plant.mass_scale`,
-    /// `disturbance[2].value`, `initial.position_m[2]`); `None` for a problem with the source as
-    /// a whole (not found, unreadable, not TOML, an override that is not `KEY=VALUE`).
-    pub key: Option<String>,
+    /// The whole message: `KEY: RULE`, then `(set by --set KEY=VALUE)` if an assignment wrote
+    /// the value; for a problem with the source as a whole, the rule alone.
+    pub message: String,
+    /// The key and rule of a problem at a key (boxed, so that the error stays small).
+    pub at: Option<Box<KeyProblem>>,
+}
+
+/// A problem at one key of a scenario, in typed form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct KeyProblem {
+    /// The dotted key path in the scenario file's spelling (`plant.mass_scale`,
+    /// `disturbance[2].value`, `initial.position_m[2]`).
+    pub key: String,
     /// What is wrong, with the offending value (`must be > 0, got -1`), without the key.
     pub rule: String,
     /// The `KEY=VALUE` assignment that wrote the bad value, if one did.
     pub set: Option<String>,
-    /// The whole message: `KEY: RULE`, then `(set by --set KEY=VALUE)` if an assignment wrote it.
-    pub message: String,
 }
 
 impl std::error::Error for LoadError {}
@@ -44,28 +51,53 @@ impl fmt::Display for LoadError {
     }
 }
 
-/// A problem with the source as a whole (no key).
-fn error(source: &str, message: impl Into<String>) -> LoadError {
-    let message = message.into();
-    LoadError {
-        source: source.to_string(),
-        key: None,
-        rule: message.clone(),
-        set: None,
-        message,
+impl LoadError {
+    /// A problem with the source as a whole (not found, unreadable, not TOML, an override that
+    /// is not `KEY=VALUE`): no key, `message` is the rule.
+    pub fn new(source: &str, message: impl Into<String>) -> Self {
+        Self {
+            source: source.to_string(),
+            message: message.into(),
+            at: None,
+        }
+    }
+
+    /// A problem at `key`: the message is `KEY: RULE`.
+    pub fn at_key(source: &str, key: &str, rule: impl Into<String>) -> Self {
+        let rule = rule.into();
+        Self {
+            source: source.to_string(),
+            message: format!("{key}: {rule}"),
+            at: Some(Box::new(KeyProblem {
+                key: key.to_string(),
+                rule,
+                set: None,
+            })),
+        }
+    }
+
+    /// The dotted key path of the problem, or `None` for a problem with the source as a whole.
+    pub fn key(&self) -> Option<&str> {
+        self.at.as_ref().map(|a| a.key.as_str())
+    }
+
+    /// What is wrong, with the offending value, without the key.
+    pub fn rule(&self) -> &str {
+        self.at.as_ref().map_or(&self.message, |a| &a.rule)
+    }
+
+    /// The `KEY=VALUE` assignment that wrote the bad value, if one did.
+    pub fn set(&self) -> Option<&str> {
+        self.at.as_ref().and_then(|a| a.set.as_deref())
     }
 }
 
-/// A problem at `key`: the message is `KEY: RULE`.
+fn error(source: &str, message: impl Into<String>) -> LoadError {
+    LoadError::new(source, message)
+}
+
 fn at_key(source: &str, key: &str, rule: impl Into<String>) -> LoadError {
-    let rule = rule.into();
-    LoadError {
-        source: source.to_string(),
-        key: Some(key.to_string()),
-        message: format!("{key}: {rule}"),
-        rule,
-        set: None,
-    }
+    LoadError::at_key(source, key, rule)
 }
 
 /// A scenario's text and a name for messages.
@@ -200,8 +232,11 @@ fn apply_set(doc: &mut toml::Table, assignment: &str) -> Result<(), LoadError> {
     // Past this point the problem is with this key, written by this assignment; the message
     // says it in its own words.
     let key_error = |source: &str, message: String| LoadError {
-        key: Some(key.to_string()),
-        set: Some(assignment.to_string()),
+        at: Some(Box::new(KeyProblem {
+            key: key.to_string(),
+            rule: message.clone(),
+            set: Some(assignment.to_string()),
+        })),
         ..error(source, message)
     };
     let path = parse_key_path(key).ok_or_else(|| {
@@ -212,7 +247,10 @@ fn apply_set(doc: &mut toml::Table, assignment: &str) -> Result<(), LoadError> {
     })?;
     let value = parse_value(raw.trim());
     let (Segment::Key(first), rest) = (&path[0], &path[1..]) else {
-        return Err(key_error(&source, "a key path starts with a key".to_string()));
+        return Err(key_error(
+            &source,
+            "a key path starts with a key".to_string(),
+        ));
     };
     if rest.is_empty() {
         doc.insert(first.clone(), value);
@@ -311,7 +349,7 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
     }
     let with_set = |mut e: LoadError| {
         // A `--set` whose key is this key, or lies inside or around it, is named too.
-        let key = e.key.as_deref().unwrap_or_default();
+        let key = e.key().unwrap_or_default().to_string();
         let from_set = sets.iter().find(|s| {
             s.split_once('=').is_some_and(|(k, _)| {
                 let k = normalise(k);
@@ -321,9 +359,9 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
                         || key.starts_with(&format!("{k}.")))
             })
         });
-        if let Some(s) = from_set {
+        if let (Some(s), Some(at)) = (from_set, e.at.as_mut()) {
             e.message = format!("{} (set by --set {s})", e.message);
-            e.set = Some(s.clone());
+            at.set = Some(s.clone());
         }
         e
     };
@@ -477,31 +515,31 @@ mod tests {
     fn errors_carry_the_key_the_rule_and_the_assignment() {
         let set = |a: &str| load("circle", &[a.to_string()]).unwrap_err();
         let e = set("plant.mass_scale=-1");
-        assert_eq!(e.key.as_deref(), Some("plant.mass_scale"));
-        assert_eq!(e.rule, "must be > 0, got -1");
-        assert_eq!(e.set.as_deref(), Some("plant.mass_scale=-1"));
+        assert_eq!(e.key(), Some("plant.mass_scale"));
+        assert_eq!(e.rule(), "must be > 0, got -1");
+        assert_eq!(e.set(), Some("plant.mass_scale=-1"));
         assert_eq!(
             e.message,
             "plant.mass_scale: must be > 0, got -1 (set by --set plant.mass_scale=-1)"
         );
         let e = set("initial.position_m=[0, 0, \"x\"]");
-        assert_eq!(e.key.as_deref(), Some("initial.position_m[2]"));
-        assert!(e.rule.starts_with("invalid type: string \"x\""), "{e}");
+        assert_eq!(e.key(), Some("initial.position_m[2]"));
+        assert!(e.rule().starts_with("invalid type: string \"x\""), "{e}");
         let e = set("plant=[2.0]");
-        assert_eq!(e.key.as_deref(), Some("plant"));
-        assert_eq!(e.rule, "must be a table, got array");
+        assert_eq!(e.key(), Some("plant"));
+        assert_eq!(e.rule(), "must be a table, got array");
         // An assignment that cannot be applied names its key and itself.
         let e = set("disturbance[9].value=1");
-        assert_eq!(e.key.as_deref(), Some("disturbance[9].value"));
-        assert_eq!(e.set.as_deref(), Some("disturbance[9].value=1"));
-        assert!(e.rule.contains("index 9 is out of range"), "{e}");
-        assert_eq!(e.rule, e.message);
+        assert_eq!(e.key(), Some("disturbance[9].value"));
+        assert_eq!(e.set(), Some("disturbance[9].value=1"));
+        assert!(e.rule().contains("index 9 is out of range"), "{e}");
+        assert_eq!(e.rule(), e.message);
         // A problem with the source as a whole has no key.
         let e = set("no equals sign");
-        assert_eq!((e.key, e.rule.as_str()), (None, e.message.as_str()));
+        assert_eq!((e.key(), e.rule()), (None, e.message.as_str()));
         let e = load("no-such-scenario", &[]).unwrap_err();
-        assert_eq!(e.key, None);
-        assert!(e.rule.starts_with("no such file"), "{e}");
+        assert_eq!(e.key(), None);
+        assert!(e.rule().starts_with("no such file"), "{e}");
         let e = parse(
             &Source {
                 name: "t".into(),
@@ -510,7 +548,7 @@ mod tests {
             &[],
         )
         .unwrap_err();
-        assert_eq!((e.key, e.set), (None, None));
+        assert_eq!((e.key(), e.set()), (None, None));
     }
 
     #[test]

@@ -291,12 +291,7 @@ mod tests {
                 .collect(),
             plant_step: 0.001,
         };
-        let steps = |every| {
-            trace
-                .logged_rows(every)
-                .map(|r| r.step)
-                .collect::<Vec<_>>()
-        };
+        let steps = |every| trace.logged_rows(every).map(|r| r.step).collect::<Vec<_>>();
         assert_eq!(steps(4), [0, 4, 8, 9]);
         assert_eq!(steps(3), [0, 3, 6, 9]);
         assert_eq!(steps(1), (0..10).collect::<Vec<_>>());

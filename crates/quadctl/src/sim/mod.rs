@@ -1,15 +1,18 @@
 //! The simulator: the multi-rate loop ([`runner`]), its rates ([`timing`]), how a run ends
-//! ([`termination`]), what it records ([`trace`]) and the columns of the trace as written
+//! ([`termination`]), what it records ([`trace`]; [`sink`]: where the rows go as they are
+//! produced, so that a run need not keep its trace) and the columns of the trace as written
 //! ([`columns`]).
 
 pub mod columns;
 pub mod runner;
+pub mod sink;
 pub mod termination;
 pub mod timing;
 pub mod trace;
 
 pub use columns::{ColumnGroup, TraceColumns, BASE_COLUMNS, TRACE_COLUMNS};
-pub use runner::{ControlTimes, RunOutput, Simulation, ATTITUDE_TIMING_EVERY};
+pub use runner::{ControlTimes, RunEnd, RunOutput, Simulation, ATTITUDE_TIMING_EVERY};
+pub use sink::{RowSink, ThinnedRows};
 pub use termination::{DivergenceReason, Termination, ValidityLimits};
 pub use timing::Timing;
 pub use trace::{Trace, TraceRow};

@@ -5,8 +5,10 @@
 //! Every call into Rust that can take long releases the GIL (`Python::detach`); no Rust panic
 //! crosses into Python ([`guard::catch`] turns it into `RuntimeError`).
 
+mod campaign;
 mod error;
 mod guard;
+mod rows;
 mod run;
 mod scenario;
 mod values;
@@ -29,9 +31,16 @@ fn _quadctl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<run::PyRun>()?;
+    m.add_class::<campaign::PyCampaign>()?;
+    m.add_class::<campaign::PyCampaignResult>()?;
+    m.add(
+        "CampaignFileError",
+        py.get_type::<campaign::CampaignFileError>(),
+    )?;
     m.add_function(wrap_pyfunction!(run::run, m)?)?;
     m.add_function(wrap_pyfunction!(run::time_simulation, m)?)?;
     m.add_function(wrap_pyfunction!(scenario::scenario_from_parts, m)?)?;
+    m.add_function(wrap_pyfunction!(campaign::campaign_from_text, m)?)?;
     m.add_function(wrap_pyfunction!(guard::test_panic, m)?)?;
     Ok(())
 }

@@ -8,9 +8,10 @@ use numpy::{PyArray2, PyArrayMethods};
 use pyo3::exceptions::{PyImportError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
-use quadctl::metrics::{self, MetricsFile, TimingFile};
+use quadctl::error::ConfigError;
+use quadctl::metrics::{self, Metrics, MetricsAccumulator, MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
-use quadctl::sim::{RunOutput, Trace, TraceColumns};
+use quadctl::sim::{RunOutput, ThinnedRows, Trace, TraceColumns};
 use std::mem::MaybeUninit;
 
 /// The result of [`run`].
@@ -91,10 +92,32 @@ enum SimulateError {
     Output(String),
 }
 
+/// What `quadctl run` computes before it writes its files: the run keeping only the rows
+/// `trace.csv` holds (every `simulation.log_every`-th and the last), the metrics accumulated
+/// from every row.
+fn run_thinned(s: &Scenario) -> Result<(RunOutput, Metrics), ConfigError> {
+    let mut sim = s.build()?;
+    let h = sim.timing.plant_step();
+    let mut sink = (
+        MetricsAccumulator::new(h),
+        ThinnedRows::new(s.simulation.log_every, sim.timing.steps),
+    );
+    let end = sim.run_with(&mut sink);
+    let (acc, rows) = sink;
+    let run = RunOutput {
+        trace: Trace {
+            rows: rows.into_rows(),
+            plant_step: h,
+        },
+        termination: end.termination,
+        control_times: end.control_times,
+        timing: end.timing,
+    };
+    Ok((run, acc.finish()))
+}
+
 fn simulate(s: &Scenario) -> Result<RunData, SimulateError> {
-    let mut sim = s.build().map_err(SimulateError::Config)?;
-    let run = sim.run();
-    let m = metrics::compute(&run.trace);
+    let (run, m) = run_thinned(s).map_err(SimulateError::Config)?;
     let times = metrics::control_time(&run.control_times);
     let output = |e: serde_json::Error| SimulateError::Output(e.to_string());
     let metrics_json = MetricsFile::new(s, &run.termination, &m)
@@ -232,9 +255,10 @@ pub fn run(
     })
 }
 
-/// Measurement hook (`tools/python_speed.py`): the wall time [s] of what `quadctl run` does
-/// before it writes its files (build, run, metrics, control-time statistics), with the GIL
-/// released, so that `run` can be compared with it in one process.
+/// Measurement hook (`crates/quadctl-py/bench/speed.py`): the wall time [s] of what
+/// `quadctl run` does before it writes its files (build, the run with its thinned rows and
+/// online metrics, control-time statistics), with the GIL released, so that `run` can be
+/// compared with it in one process.
 ///
 /// # Errors
 /// `ScenarioError` if the scenario does not build; `RuntimeError` if Rust panicked.
@@ -245,13 +269,11 @@ pub fn time_simulation(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyRe
     let timed = py.detach(move || {
         catch(move || {
             let start = std::time::Instant::now();
-            let mut sim = s.build()?;
-            let run = sim.run();
-            let m = metrics::compute(&run.trace);
+            let (run, m) = run_thinned(&s)?;
             let times = metrics::control_time(&run.control_times);
             std::hint::black_box((&m, &times));
             drop(run);
-            Ok::<f64, quadctl::error::ConfigError>(start.elapsed().as_secs_f64())
+            Ok::<f64, ConfigError>(start.elapsed().as_secs_f64())
         })
     })?;
     timed.map_err(|e| scenario_error(py, e.to_string(), Some(e.key.clone()), e.rule.to_string()))

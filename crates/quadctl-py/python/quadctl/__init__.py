@@ -10,14 +10,22 @@ The same scenarios, keys, errors and results as the ``quadctl`` command::
     run.metrics["ise"]["x"]                           # metrics.json as a dict
     run.trace["x_m"]                                  # numpy arrays by trace.csv column
     run.trace_frame()                                 # a pandas DataFrame (needs pandas)
+    camp = quadctl.Campaign.load("paper-mc")          # built-in name or campaign file path
+    res = camp.run(jobs=2)                            # rayon inside, GIL released
+    res.rows["ise_x"], res.summary                    # runs.csv columns, summary.json
+    res = camp.run_ray(address=None, chunk=250)       # the same on Ray (pip install quadctl[ray])
 
 A bad key or value raises :class:`ScenarioError` (a ``ValueError``) with ``key`` and ``rule``;
-a Rust panic (a bug) comes back as ``RuntimeError``.
+a bad campaign file :class:`CampaignFileError` (a ``ValueError``); a Rust panic (a bug) comes
+back as ``RuntimeError``.
 """
 
 from ._quadctl import (
     BUILTIN_SCENARIOS,
     TRACE_COLUMNS,
+    Campaign,
+    CampaignFileError,
+    CampaignResult,
     Run,
     Scenario,
     ScenarioError,
@@ -28,6 +36,9 @@ from ._quadctl import (
 __all__ = [
     "BUILTIN_SCENARIOS",
     "TRACE_COLUMNS",
+    "Campaign",
+    "CampaignFileError",
+    "CampaignResult",
     "Run",
     "Scenario",
     "ScenarioError",

@@ -4,9 +4,9 @@ use crate::output;
 use crate::plot;
 use crate::Failure;
 use quadctl::metrics;
-use quadctl::metrics::{Metrics, MetricsAccumulator};
+use quadctl::metrics::Metrics;
 use quadctl::scenario::Scenario;
-use quadctl::sim::{RunOutput, Termination, ThinnedRows, Trace};
+use quadctl::sim::{RunOutput, Termination};
 use std::path::{Path, PathBuf};
 
 /// Builds and runs a validated scenario (building cannot fail after `load::load`, which has
@@ -28,23 +28,7 @@ pub fn simulate_thinned(s: &Scenario) -> Result<(RunOutput, Metrics), Failure> {
         code: 2,
         message: format!("{}: {e}", s.name),
     })?;
-    let h = sim.timing.plant_step();
-    let mut sink = (
-        MetricsAccumulator::new(h),
-        ThinnedRows::new(s.simulation.log_every, sim.timing.steps),
-    );
-    let end = sim.run_with(&mut sink);
-    let (acc, rows) = sink;
-    let run = RunOutput {
-        trace: Trace {
-            rows: rows.into_rows(),
-            plant_step: h,
-        },
-        termination: end.termination,
-        control_times: end.control_times,
-        timing: end.timing,
-    };
-    Ok((run, acc.finish()))
+    Ok(sim.run_logged(s.simulation.log_every))
 }
 
 /// The default output folder of `run`.

@@ -9,9 +9,9 @@ use pyo3::exceptions::{PyImportError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use quadctl::error::ConfigError;
-use quadctl::metrics::{self, Metrics, MetricsAccumulator, MetricsFile, TimingFile};
+use quadctl::metrics::{self, Metrics, MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
-use quadctl::sim::{RunOutput, ThinnedRows, Trace, TraceColumns};
+use quadctl::sim::{RunOutput, Trace, TraceColumns};
 use std::mem::MaybeUninit;
 
 /// The result of [`run`].
@@ -92,28 +92,10 @@ enum SimulateError {
     Output(String),
 }
 
-/// What `quadctl run` computes before it writes its files: the run keeping only the rows
-/// `trace.csv` holds (every `simulation.log_every`-th and the last), the metrics accumulated
-/// from every row.
+/// What `quadctl run` computes before it writes its files
+/// ([`quadctl::sim::Simulation::run_logged`]).
 fn run_thinned(s: &Scenario) -> Result<(RunOutput, Metrics), ConfigError> {
-    let mut sim = s.build()?;
-    let h = sim.timing.plant_step();
-    let mut sink = (
-        MetricsAccumulator::new(h),
-        ThinnedRows::new(s.simulation.log_every, sim.timing.steps),
-    );
-    let end = sim.run_with(&mut sink);
-    let (acc, rows) = sink;
-    let run = RunOutput {
-        trace: Trace {
-            rows: rows.into_rows(),
-            plant_step: h,
-        },
-        termination: end.termination,
-        control_times: end.control_times,
-        timing: end.timing,
-    };
-    Ok((run, acc.finish()))
+    Ok(s.build()?.run_logged(s.simulation.log_every))
 }
 
 fn simulate(s: &Scenario) -> Result<RunData, SimulateError> {

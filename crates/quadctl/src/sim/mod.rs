@@ -1,9 +1,10 @@
 //! The simulator: the multi-rate loop ([`runner`]), its rates ([`timing`]), how a run ends
 //! ([`termination`]), what it records ([`trace`]; [`sink`]: where the rows go as they are
 //! produced, so that a run need not keep its trace) and the columns of the trace as written
-//! ([`columns`]).
+//! ([`columns`]); [`logged`]: a run keeping only the rows a trace file holds.
 
 pub mod columns;
+pub mod logged;
 pub mod runner;
 pub mod sink;
 pub mod termination;

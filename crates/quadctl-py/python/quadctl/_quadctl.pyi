@@ -1,7 +1,7 @@
 """Type stubs of the native module ``quadctl._quadctl`` (re-exported by ``quadctl``)."""
 
 import os
-from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -55,11 +55,15 @@ class Run:
     #: ``{"kind": "completed"}``, or ``{"kind": "diverged", "reason": "tilt" | "position" |
     #: "non_finite", "t_s": float, "detail": str}``.
     termination: Dict[str, Any]
-    #: The contents of ``metrics.json`` (``metrics["ise"]["x"]``; termination included).
+    #: The contents of ``metrics.json`` (``metrics["ise"]["x"]``; termination included):
+    #: reproducible, the same as the CLI's bit for bit.
     metrics: Dict[str, Any]
-    #: Column name (``TRACE_COLUMNS``) -> float64 array: the rows ``trace.csv`` holds. The
-    #: arrays are views of one (rows, columns) array, strided by a row (use
-    #: ``numpy.ascontiguousarray`` where contiguous memory is needed).
+    #: The contents of ``timing.json``: measured control times (``control_time_us``, differ
+    #: between runs) and how many updates were timed (``timed_updates``).
+    timing: Dict[str, Any]
+    #: Column name -> float64 array: the columns and rows ``trace.csv`` holds
+    #: (``TRACE_COLUMNS``, then any columns the plant adds). Each array is a contiguous view
+    #: of one row of a single (columns, rows) array.
     trace: Dict[str, npt.NDArray[np.float64]]
     #: The scenario as run (with the ``controller`` given to ``run``).
     scenario: Scenario
@@ -72,3 +76,64 @@ def run(scenario: Scenario, controller: Optional[str] = None) -> Run:
     A run that diverges is returned (see ``Run.termination``), not raised. Raises
     ScenarioError for an unknown controller, RuntimeError if Rust panicked (a bug).
     """
+
+class CampaignFileError(ValueError):
+    """A campaign file that cannot be loaded; the message names the file and the key."""
+
+class CampaignResult:
+    """The result of ``Campaign.run`` / ``Campaign.run_ray``."""
+
+    #: ``runs.csv`` column -> array, rows sorted by (draw, base, controller): ``draw`` int64;
+    #: ``base``, ``controller``, ``termination``, ``reason`` str arrays; each varied key float64
+    #: (int64, bool or str when its values are); each metric (``ise_x`` …) float64 (NaN for an
+    #: invalid draw).
+    rows: Dict[str, npt.NDArray[Any]]
+    #: ``summary.json`` as a nested dict.
+    summary: Dict[str, Any]
+    #: The ``runs.csv`` columns, in order.
+    columns: List[str]
+    def runs_csv(self) -> str:
+        """The text of ``runs.csv`` as ``quadctl campaign`` writes it."""
+    def __len__(self) -> int: ...
+
+class Campaign:
+    """A loaded, checked campaign (docs/campaign.md). Immutable; picklable."""
+
+    @staticmethod
+    def load(name_or_path: Union[str, "os.PathLike[str]"]) -> "Campaign":
+        """A built-in campaign (``"paper-mc"``) or a campaign file; CampaignFileError if bad."""
+    @staticmethod
+    def from_text(file_name: str, text: str) -> "Campaign":
+        """A campaign from a campaign file's text (``file_name`` names it in messages)."""
+    @property
+    def name(self) -> str: ...
+    @property
+    def draws(self) -> int:
+        """The number of draws (``runs``)."""
+    @property
+    def runs_per_draw(self) -> int:
+        """Bases × controllers."""
+    @property
+    def columns(self) -> List[str]:
+        """The ``runs.csv`` columns."""
+    @property
+    def varied_keys(self) -> List[str]: ...
+    def run(
+        self,
+        jobs: int = 0,
+        progress: Optional[Callable[[int, int], Any]] = None,
+        start: int = 0,
+        stop: Optional[int] = None,
+    ) -> CampaignResult:
+        """Draws ``start`` … ``stop − 1`` (default all) on ``jobs`` threads (0: every core), GIL
+        released; ``progress(done_runs, total_runs)`` is called from this thread."""
+    def run_ray(
+        self,
+        address: Optional[str] = None,
+        chunk: int = 250,
+        progress: Optional[Callable[[int, int], Any]] = None,
+        max_retries: int = 3,
+    ) -> CampaignResult:
+        """The same on Ray: chunks of ``chunk`` draws as tasks with retries; equal to ``run``
+        bit for bit. ``address=None`` starts a local Ray, an address joins a cluster.
+        ImportError naming ``pip install quadctl[ray]`` without Ray."""

@@ -77,7 +77,7 @@ def test_an_exception_in_progress_is_raised(small_file):
 
 
 def test_a_python_thread_keeps_counting_while_a_campaign_runs(tmp_path):
-    camp = quadctl.Campaign.load(small(tmp_path, runs=6, duration=20.0))
+    camp = quadctl.Campaign.load(small(tmp_path, runs=20, duration=40.0))
     count = 0
     stop = threading.Event()
 

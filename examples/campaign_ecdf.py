@@ -68,7 +68,6 @@ fig, ax = plt.subplots(figsize=(6, 4))
 for controller in ("mpc-hinf", "backstepping"):
     mine = np.sort(ise[(rows["controller"] == controller) & completed])
     ax.step(mine, np.arange(1, len(mine) + 1) / len(mine), where="post", label=controller)
-ax.set_xscale("log")
 ax.set_xlabel("position ISE [m²·s]")
 ax.set_ylabel("fraction of draws")
 ax.set_title(f"{campaign.name}: {campaign.draws} draws")

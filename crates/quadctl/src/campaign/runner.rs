@@ -61,8 +61,8 @@ pub enum CampaignError {
         key: String,
         /// The value of its support that is refused.
         value: String,
-        /// The loader's message.
-        error: LoadError,
+        /// The loader's message (boxed: keeps the error small).
+        error: Box<LoadError>,
     },
     /// `jobs` threads could not be started.
     Threads(String),
@@ -287,10 +287,10 @@ impl Campaign {
                     .collect();
                 let scenario = load::parse(&source, &sets).map_err(scenario_error)?;
                 let text = toml::to_string(&scenario.resolved()).map_err(|e| {
-                    scenario_error(LoadError {
-                        source: source.name.clone(),
-                        message: format!("cannot write the scenario as TOML: {e}"),
-                    })
+                    scenario_error(LoadError::new(
+                        &source.name,
+                        format!("cannot write the scenario as TOML: {e}"),
+                    ))
                 })?;
                 row.push(Template {
                     name: source.name.clone(),
@@ -324,7 +324,7 @@ impl Campaign {
                             file: self.file_name.clone(),
                             key: varied.key.clone(),
                             value: value.to_string(),
-                            error,
+                            error: Box::new(error),
                         }
                     })?;
                 }
@@ -412,9 +412,11 @@ impl Campaign {
             .templates
             .get(base)
             .and_then(|b| b.get(controller))
-            .ok_or_else(|| LoadError {
-                source: self.file_name.clone(),
-                message: format!("no base {base} with controller {controller} in this campaign"),
+            .ok_or_else(|| {
+                LoadError::new(
+                    &self.file_name,
+                    format!("no base {base} with controller {controller} in this campaign"),
+                )
             })?;
         t.load(
             self.draw(index)
@@ -436,10 +438,9 @@ impl Campaign {
         controller: usize,
     ) -> Result<(Scenario, RunOutput), LoadError> {
         let s = self.scenario(index, base, controller)?;
-        let mut sim = s.build().map_err(|e| LoadError {
-            source: s.name.clone(),
-            message: e.to_string(),
-        })?;
+        let mut sim = s
+            .build()
+            .map_err(|e| LoadError::at_key(&s.name, &e.key, e.rule.to_string()))?;
         let run = sim.run();
         Ok((s, run))
     }
@@ -456,16 +457,13 @@ impl Campaign {
             metrics: vec![f64::NAN; metric_columns().len()],
         };
         let built = self.scenario(draw.index, base, controller).and_then(|s| {
-            s.build().map_err(|e| LoadError {
-                source: s.name.clone(),
-                message: e.to_string(),
-            })
+            s.build()
+                .map_err(|e| LoadError::at_key(&s.name, &e.key, e.rule.to_string()))
         });
         let mut sim = match built {
             Ok(sim) => sim,
             Err(e) => {
-                // The message starts with the key ("plant.mass_scale: must be …").
-                row.reason = e.message.split(':').next().unwrap_or("").to_string();
+                row.reason = e.key().unwrap_or_default().to_string();
                 return row;
             }
         };

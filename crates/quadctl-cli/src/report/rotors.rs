@@ -306,7 +306,8 @@ impl RotorSection {
              `prioritized` allocation, a mean wind of 2 m/s along x with light Dryden turbulence \
              (W20 = 7.7 m/s at 10 m, S29), and the paper's gusts scaled to what the rotors can \
              resist (0.5 N, 0.2 N·m, 0.05 N·m in yaw). Each run is shown beside the same scenario \
-             on the ideal plant (which the wind does not touch, so its columns repeat the light-turbulence              runs on the moderate rows). Integral action on; RMS is the \
+             on the ideal plant (which the wind does not touch, so its columns repeat the \
+             light-turbulence runs on the moderate rows). Integral action on; RMS is the \
              position-error RMS over [{} s, T].",
             num(RMS_FROM_S)
         )));

@@ -60,7 +60,7 @@ pub enum PlantModel {
 pub struct VehicleState {
     /// p, v, q, ω.
     pub body: PlantState,
-    /// Rotor speeds Ω_i [rad/s] (zero on the ideal plant).
+    /// Rotor speeds Ω_i \[rad/s\] (zero on the ideal plant).
     pub rotor_speeds: Vector4<f64>,
 }
 
@@ -84,10 +84,10 @@ impl From<PlantState> for VehicleState {
 /// What the plant applies until the next inner update.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Actuation {
-    /// The applied (ideal) or achieved A f (rotors) U1 [N] and τ_b [N·m], with the channels
+    /// The applied (ideal) or achieved A f (rotors) U1 \[N\] and τ_b [N·m], with the channels
     /// that differ from the request flagged (the controllers' anti-windup reads them).
     pub applied: AppliedInput,
-    /// Rotor-speed commands Ω_cmd [rad/s] (zero on the ideal plant).
+    /// Rotor-speed commands Ω_cmd \[rad/s\] (zero on the ideal plant).
     pub rotor_speed_commands: Vector4<f64>,
     /// Some rotor thrust of the request was out of range (rotors only).
     pub rotor_saturated: bool,
@@ -110,7 +110,7 @@ impl PlantModel {
     }
 
     /// The state to start from: `body` and, on the rotor plant, every rotor at the command
-    /// that allocates `thrust` [N] with no torque (e.g. the nominal hover thrust m g).
+    /// that allocates `thrust` \[N\] with no torque (e.g. the nominal hover thrust m g).
     pub fn initial_state(&self, body: PlantState, thrust: f64) -> VehicleState {
         let rotor_speeds = match self {
             PlantModel::Ideal { .. } => Vector4::zeros(),
@@ -123,7 +123,7 @@ impl PlantModel {
         VehicleState { body, rotor_speeds }
     }
 
-    /// The controller's request U1 [N], τηa [N·m] at an inner update, with `trig` of this
+    /// The controller's request U1 \[N\], τηa [N·m] at an inner update, with `trig` of this
     /// step's measured η: τ_b = W⁻ᵀ τηa (S6), then clamped (S9) or allocated (S27).
     pub fn actuate(&self, trig: &EulerTrig, thrust: f64, torque_eta: &Vector3<f64>) -> Actuation {
         match self {
@@ -160,7 +160,7 @@ impl PlantModel {
         }
     }
 
-    /// One plant step of `h` [s] with the actuation, the wind `wind_w` [m/s, inertial] and the
+    /// One plant step of `h` \[s\] with the actuation, the wind `wind_w` [m/s, inertial] and the
     /// disturbance wrench held (the ideal plant ignores the wind, S7).
     #[inline]
     pub fn step(

@@ -31,10 +31,10 @@ pub struct VehicleConfig {
     /// The preset that fills the other keys (docs/vehicle.md §6).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub preset: Option<VehiclePreset>,
-    /// m [kg].
+    /// m \[kg\].
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub mass_kg: Option<f64>,
-    /// l [m] (the arm of a named rotor layout).
+    /// l \[m\] (the arm of a named rotor layout).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub arm_length_m: Option<f64>,
     /// g [m/s²].
@@ -59,13 +59,13 @@ pub struct VehicleConfig {
     /// k_m [N·m/(rad/s)²].
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub k_m_n_m_s2: Option<f64>,
-    /// Ω_min [rad/s].
+    /// Ω_min \[rad/s\].
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub rotor_speed_min_rad_s: Option<f64>,
-    /// Ω_max [rad/s].
+    /// Ω_max \[rad/s\].
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub rotor_speed_max_rad_s: Option<f64>,
-    /// τ_m [s] (0: no motor lag).
+    /// τ_m \[s\] (0: no motor lag).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
     pub motor_tau_s: Option<f64>,
     /// J_r [kg·m²].
@@ -265,9 +265,9 @@ pub enum PlantModelConfig {
     Ideal {
         /// Actuator model.
         actuator: ActuatorKind,
-        /// Lowest thrust [N].
+        /// Lowest thrust \[N\].
         thrust_min_n: f64,
-        /// Highest thrust [N].
+        /// Highest thrust \[N\].
         thrust_max_n: f64,
         /// Body torque limits [N·m].
         torque_max_n_m: [f64; 3],
@@ -515,7 +515,7 @@ impl PlantConfig {
 /// this preset takes as defaults.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PresetTuning {
-    /// `controller.thrust_max_n` [N]: what the four rotors give at Ω_max (rounded down).
+    /// `controller.thrust_max_n` \[N\]: what the four rotors give at Ω_max (rounded down).
     pub thrust_max_n: f64,
     /// `plant.cross_inertia_kg_m2` [kg·m²]: the paper's structural uncertainty
     /// [2, 4, 3]·10⁻⁴ scaled by I_xx / 0.004 (the paper's values would make the Crazyflie's J_p

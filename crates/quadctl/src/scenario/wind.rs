@@ -28,7 +28,7 @@ pub enum TurbulenceModel {
 pub struct TurbulenceConfig {
     /// `none` (default) or `dryden`.
     pub model: TurbulenceModel,
-    /// Altitude h [m], 3–300 (default 10).
+    /// Altitude h \[m\], 3–300 (default 10).
     pub altitude_m: f64,
     /// Wind speed at 6 m, W20 [m/s] ≥ 0 (default 7.7, light; moderate 15.4, severe 23.1).
     pub w20_m_s: f64,
@@ -61,7 +61,7 @@ impl Default for TurbulenceConfig {
 pub struct WindGustConfig {
     /// `x`, `y` or `z` (inertial).
     pub channel: WindAxis,
-    /// Onset [s] (default 0).
+    /// Onset \[s\] (default 0).
     pub start_s: f64,
     /// Its time profile (`kind` and its keys), values in m/s.
     #[cfg_attr(feature = "serde", serde(flatten))]
@@ -69,7 +69,7 @@ pub struct WindGustConfig {
 }
 
 impl WindGustConfig {
-    /// Validates the table (it is `wind.gust[index]`) against the plant step `h` [s], by the
+    /// Validates the table (it is `wind.gust[index]`) against the plant step `h` \[s\], by the
     /// rules of a disturbance (S10).
     ///
     /// # Errors
@@ -108,7 +108,7 @@ pub struct WindConfig {
 }
 
 impl WindConfig {
-    /// The validated wind description for the plant step `h` [s].
+    /// The validated wind description for the plant step `h` \[s\].
     ///
     /// # Errors
     /// A non-finite mean wind, a bad gust table, or turbulence parameters out of range

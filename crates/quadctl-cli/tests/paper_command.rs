@@ -116,9 +116,9 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         .iter()
         .filter(|p| p.extension().is_some_and(|e| e == "svg"))
         .collect();
-    // The paper's 12 and the rotor-level section's 4 (position error, rotor speeds, wind,
-    // position error in moderate turbulence).
-    assert_eq!((pngs.len(), svgs.len()), (16, 16));
+    // The paper's 12, the 3 of "Beyond the paper: constraints" and the rotor-level section's 4
+    // (position error, rotor speeds, wind, position error in moderate turbulence).
+    assert_eq!((pngs.len(), svgs.len()), (19, 19));
     for p in &pngs {
         assert_png(p);
     }
@@ -151,12 +151,36 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "figures/fig10-position-error.png",
         "18.2883",
         "30.05 %",
+        "Beyond the paper: constraints",
+        "E-SSPC, QP + anti-windup",
+        "the clamp with anti-windup",
+        "figures/saturation-position.png",
+        "figures/saturation-thrust.png",
+        "figures/saturation-tilt.png",
         "Beyond the paper: a rotor-level vehicle",
         "figures/rotors-speeds.png",
         "Moderate turbulence (W20 = 15.4 m/s), mpc-hinf:",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
     }
+    // The section's runs are written like the grid's; the QP runs with their statistics.
+    for name in [
+        "saturation-clamp",
+        "saturation-clamp-anti-windup",
+        "saturation-qp",
+        "saturation-qp-anti-windup",
+        "saturation-backstepping",
+    ] {
+        let m = json(&out.join("runs").join(name), "metrics.json");
+        assert_eq!(m["scenario"], "saturation", "{name}");
+        assert_eq!(m.get("qp").is_some(), name.contains("-qp"), "{name}");
+    }
+    // A verdict on each QP run against the clamp and the clamp with anti-windup.
+    let verdicts = md
+        .lines()
+        .filter(|l| l.starts_with("- E-SSPC, QP") && l.contains("the clamp with anti-windup"))
+        .count();
+    assert_eq!(verdicts, 2, "{md}");
     // The section's runs are written like the grid's, the rotor plant's with its columns.
     for name in [
         "circle-rotors-scale-1.0-mpc-hinf",
@@ -187,8 +211,8 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
     let html = std::fs::read_to_string(out.join("report.html")).unwrap();
     assert_eq!(
         html.matches("<svg").count(),
-        16,
-        "every figure inlined (12 + 4 of the rotor section)"
+        19,
+        "every figure inlined (12 + 3 of the constraints section + 4 of the rotor section)"
     );
     assert!(
         !html.contains("<img") && !html.contains("src=\"http"),

@@ -33,6 +33,8 @@ struct Log {
     /// Largest excess of the QP thrust over its limits [N] and of ‖ū‖ over sin(tilt_max).
     thrust_excess: f64,
     tilt_excess: f64,
+    /// Largest |U1 sent − U1 of the QP| [N]: what the (S19) clamp changed.
+    clamp_change: f64,
     /// Largest KKT residual of the flown controller's QPs, re-solved by a fresh active-set
     /// solver and checked by `qp::kkt`.
     kkt: f64,
@@ -73,6 +75,7 @@ impl PositionController for Pair {
             let excess = (p.thrust - l.thrust_max).max(l.thrust_min - p.thrust);
             log.thrust_excess = log.thrust_excess.max(excess);
             log.tilt_excess = log.tilt_excess.max(p.u_bar.norm() - l.tilt_max.sin());
+            log.clamp_change = log.clamp_change.max((a.thrust - p.thrust).abs());
         }
         if let Some(snapshots) = self.flown.qp_snapshots() {
             for snap in snapshots {
@@ -166,7 +169,8 @@ fn qp_commands_equal_the_unconstrained_ones_where_no_limit_acts() {
 
 #[test]
 fn qp_commands_respect_the_limits_by_construction_and_match_clarabel() {
-    let s = common::saturating(14.0);
+    // Every QP of the `saturation` scenario (S32): active set against clarabel.
+    let s = common::builtin("saturation");
     let flown = esspc(&s, Some(&qp(QpSolverKind::ActiveSet)));
     let twin = esspc(&s, Some(&qp(QpSolverKind::Clarabel)));
     let log = run_pair(&s, flown, twin);
@@ -229,6 +233,66 @@ fn warm_start_gives_the_same_commands_in_fewer_iterations() {
         "x–y: warm {:?} vs cold {:?}",
         w.xy,
         c.xy
+    );
+    eprintln!("warm {w:?}\ncold {c:?}");
+}
+
+#[test]
+fn saturation_every_qp_respects_the_limits_without_the_clamp_and_warm_start_pays() {
+    let s = common::builtin("saturation");
+    assert_eq!(s.duration_s, 30.0);
+    let settings = qp(QpSolverKind::ActiveSet);
+    let warm = esspc(&s, Some(&settings));
+    let mut cold = esspc(&s, Some(&settings));
+    cold.set_qp_warm_start(false);
+    let log = run_pair(&s, warm, cold);
+    let samples = (s.duration_s / s.timing.position_step_s).round() as usize;
+    assert!(log.updates + 1 >= samples, "{} updates", log.updates);
+    // By construction: the thrust rows hold to rounding, so the clamp changes U1 by rounding
+    // only; ū lies in the polygon inscribed in the (S19) disk, so the tilt scaling does not act
+    // (beyond rounding at a vertex).
+    assert!(
+        log.thrust_excess <= 1e-9,
+        "thrust over by {:e} N",
+        log.thrust_excess
+    );
+    assert!(
+        log.clamp_change <= 1e-9,
+        "the clamp moved U1 by {:e} N",
+        log.clamp_change
+    );
+    assert!(
+        log.tilt_excess <= 1e-12,
+        "‖ū‖ over sin(tilt_max) by {:e}",
+        log.tilt_excess
+    );
+    assert!(log.kkt <= 1e-9, "KKT residual {:e}", log.kkt);
+    assert!(log.qp_diff <= 1e-9, "warm vs cold: {:e}", log.qp_diff);
+    let (w, c) = (
+        log.flown.unwrap().qp_stats().unwrap(),
+        log.twin.unwrap().qp_stats().unwrap(),
+    );
+    // The premise: the limits bite in both loops.
+    assert!(w.height.active_fraction > 0.05, "{w:?}");
+    assert!(w.xy.active_fraction > 0.05, "{w:?}");
+    assert_eq!(
+        w.height.iteration_limit_count + w.xy.iteration_limit_count,
+        0
+    );
+    assert_eq!(w.height.infeasible_count + w.xy.infeasible_count, 0);
+    // Warm start pays: the median over the samples with an active row (the median over all
+    // samples is 0 either way: most samples have none) is lower warm than cold, in both loops.
+    assert!(
+        w.xy.iterations_median_active < c.xy.iterations_median_active,
+        "x–y: warm {:?} vs cold {:?}",
+        w.xy,
+        c.xy
+    );
+    assert!(
+        w.height.iterations_median_active < c.height.iterations_median_active,
+        "height: warm {:?} vs cold {:?}",
+        w.height,
+        c.height
     );
     eprintln!("warm {w:?}\ncold {c:?}");
 }
@@ -306,4 +370,42 @@ fn constraints_none_leaves_the_controller_unchanged() {
         esspc(&s, None).with_constraints(&bad).unwrap_err().key,
         "controller.esspc.tilt_faces"
     );
+}
+
+#[test]
+fn the_scenario_keys_build_the_qp_and_its_statistics_reach_the_run_output() {
+    let mut s = common::builtin("saturation");
+    s.duration_s = 4.0;
+    let out = s.build().unwrap().run();
+    assert!(out.qp_stats.is_none(), "constraints = none solves no QP");
+    let quadctl::scenario::ControlLaw::MpcHinf { esspc, .. } = &mut s.controller.law else {
+        panic!("saturation flies the E-SSPC");
+    };
+    esspc.constraints = Constraints::Qp;
+    esspc.tilt_faces = 12;
+    let out = s.build().unwrap().run();
+    assert_eq!(out.termination, Termination::Completed);
+    let stats = out
+        .qp_stats
+        .expect("the cascade passes the E-SSPC's statistics on");
+    // One QP per loop and outer sample: samples 0 … 79 of 4 s at 50 ms.
+    let samples = (s.duration_s / s.timing.position_step_s).round() as u64;
+    assert_eq!(stats.height.samples, samples);
+    assert_eq!(stats.xy.samples, samples);
+    // The step at 2 s reaches the limits.
+    assert!(stats.height.active_fraction > 0.0 && stats.xy.active_fraction > 0.0);
+    assert!(stats.xy.solve_time_us.median > 0.0);
+    // The polygon in force is the scenario's: 12 faces × 10 moves.
+    let settings = s.controller.esspc().unwrap().constraint_settings();
+    assert_eq!(settings.tilt_faces, 12);
+    let e = Esspc::new(
+        &s.vehicle.params().unwrap(),
+        s.controller.esspc().unwrap(),
+        &s.controller.limits().unwrap(),
+        s.timing.position_step_s,
+        s.controller.integral(),
+    )
+    .unwrap();
+    let [_, xy] = e.qp_snapshots().unwrap();
+    assert_eq!(xy.problem.m_max(), 10 * (12 + 4));
 }

@@ -9,6 +9,7 @@
 //! [`crate::grid`] and imports nothing of `paper` or `run`.
 
 pub mod claims;
+pub mod constraints;
 pub mod doc;
 pub mod document;
 pub mod format;
@@ -30,6 +31,8 @@ pub struct Results<'a> {
     pub command: String,
     /// The section on the rotor-level vehicle, if it was run.
     pub rotors: Option<&'a rotors::RotorSection>,
+    /// The section "Beyond the paper: constraints" ([`constraints`]), if it was run.
+    pub constraints: Option<&'a constraints::Section>,
 }
 
 impl Results<'_> {

@@ -16,6 +16,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "hover-gusty",
         include_str!("../../../../scenarios/hover-gusty.toml"),
     ),
+    (
+        "saturation",
+        include_str!("../../../../scenarios/saturation.toml"),
+    ),
 ];
 
 /// The text of the built-in scenario `name`.

@@ -17,6 +17,7 @@
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
 use super::trace::{RotorRow, Trace, TraceRow};
+use crate::control::esspc::QpStats;
 use crate::control::{AttitudeReference, Controller, PositionCommand};
 use crate::error::ControlError;
 use crate::model::allocation::AllocationMode;
@@ -82,6 +83,9 @@ pub struct RunOutput {
     pub timing: Timing,
     /// The allocation mode when the run flew the rotor plant (`None` on the ideal plant).
     pub allocation: Option<AllocationMode>,
+    /// The controller's QP statistics (S30)–(S32), `None` unless it solves QPs
+    /// ([`crate::control::Controller::qp_stats`]).
+    pub qp_stats: Option<QpStats>,
 }
 
 /// The commands in force.
@@ -254,6 +258,7 @@ impl Simulation {
                 PlantModel::Ideal { .. } => None,
                 PlantModel::Rotors(r) => Some(r.allocator.mode()),
             },
+            qp_stats: self.controller.qp_stats(),
         }
     }
 

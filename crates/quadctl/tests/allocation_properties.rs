@@ -45,7 +45,10 @@ fn thrusts_in_range(a: &Allocator, fr: &[f64; 4]) -> Vector4<f64> {
 /// Whether some collective c makes (c, τx, τy, 0) feasible: f = A⁻¹ [c, τx, τy, 0] is affine in c,
 /// so each rotor's range gives an interval of c; feasible iff the intervals meet.
 fn feasible_without_yaw(a: &Allocator, tx: f64, ty: f64) -> bool {
-    let inverse = a.matrix().try_inverse().expect("an invertible allocation matrix");
+    let inverse = a
+        .matrix()
+        .try_inverse()
+        .expect("an invertible allocation matrix");
     let f0 = inverse * Vector4::new(0.0, tx, ty, 0.0);
     let g = inverse * Vector4::new(1.0, 0.0, 0.0, 0.0);
     let (lo, hi) = a.thrust_range();

@@ -7,7 +7,8 @@ import quadctl
 
 
 def test_a_python_thread_keeps_running_during_a_run():
-    sc = quadctl.Scenario.load("circle")
+    # Four laps of the circle: long enough to tell on a fast, idle machine.
+    sc = quadctl.Scenario.load("circle").with_values({"duration_s": 160.0})
     ticks = []
     stop = threading.Event()
 

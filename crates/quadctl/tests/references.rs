@@ -6,7 +6,7 @@
 //! skipping `target/` and binary files. A reference `x/y.md` (or a bare `y.md`) resolves when the
 //! file exists relative to the referring file's folder, to its crate's folder (the nearest one
 //! with a `Cargo.toml`) or to the repository root; a reference that climbs out of the repository
-//! (`../shared/...`) never resolves. An equation is defined where a line of a `docs/` page starts
+//! (a path into a sibling checkout) never resolves. An equation is defined where a line of a `docs/` page starts
 //! with its bold label, `**(S21)**`.
 
 use std::collections::BTreeMap;
@@ -304,7 +304,7 @@ fn exists_in<'a>(paths: &'a [&'a str]) -> impl Fn(&Path) -> bool + 'a {
 
 #[test]
 fn md_references_finds_paths_and_bare_names_but_not_urls_or_globs() {
-    let text = "see docs/control.md §4 and (control.md) or `../shared/spec/model.md`\n\
+    let text = "see docs/control.md §4 and (control.md) or `../outside/spec/model.md`\n\
                 https://example.org/README.md, *.md, notes.mdx, {name}.md, docs/.md\n\
                 include_str!(\"../../../docs/model.md\")";
     let refs: Vec<String> = md_references(text).into_iter().map(|(_, r)| r).collect();
@@ -313,7 +313,7 @@ fn md_references_finds_paths_and_bare_names_but_not_urls_or_globs() {
         [
             "docs/control.md",
             "control.md",
-            "../shared/spec/model.md",
+            "../outside/spec/model.md",
             "../../../docs/model.md"
         ]
     );
@@ -344,10 +344,10 @@ fn resolves_only_files_that_exist_inside_the_repository() {
         !resolves(rs, "../../../../../docs/control.md", &exists),
         "outside the root"
     );
-    assert!(!resolves(rs, "../shared/spec/control.md", &exists));
+    assert!(!resolves(rs, "../outside/spec/control.md", &exists));
     assert!(!resolves(
         Path::new("README.md"),
-        "../shared/spec/control.md",
+        "../outside/spec/control.md",
         &exists
     ));
     assert!(!resolves(rs, "/docs/control.md", &exists), "absolute");
@@ -382,7 +382,7 @@ fn check_reports_missing_files_undefined_and_duplicate_labels() {
             "crates/quadctl/src/a.rs",
             "// (S1) ok, (S33) not defined\n// docs/model.md ok\n// see model.md\n",
         ),
-        ("README.md", "The spec is in ../shared/spec/model.md\n"),
+        ("README.md", "The spec is in ../outside/spec/model.md\n"),
     ]);
     let repo = [
         "docs/model.md",
@@ -394,7 +394,7 @@ fn check_reports_missing_files_undefined_and_duplicate_labels() {
         "(S2) is defined more than once",
         "crates/quadctl/src/a.rs:3: `model.md`",
         "crates/quadctl/src/a.rs:1: (S33)",
-        "README.md:1: `../shared/spec/model.md`",
+        "README.md:1: `../outside/spec/model.md`",
     ];
     assert_eq!(failures.len(), expect.len(), "{failures:#?}");
     for (f, e) in failures.iter().zip(expect) {

@@ -29,7 +29,7 @@ def test_scenario_error_is_a_value_error():
         ({"initial.position_m": [0.0, 0.0]}, "initial.position_m", "invalid length 2"),
         ({"initial.position_m": [0.0, 0.0, "x"]}, "initial.position_m[2]", "invalid type: string"),
         ({"disturbance[9].value": 1.0}, "disturbance[9].value", "index 9 is out of range"),
-        ({"plant": 3}, "plant", "invalid type: integer `3`"),
+        ({"plant": 3}, "plant", "must be a table, got integer"),
         ({"controller.kind": "foo"}, "controller.kind", "unknown variant `foo`"),
         ({"controller.hinf.w1": -2.0}, "controller.hinf.w1", "must be > 0, got -2"),
         ({"a=b": 1}, "a=b", "is not a dotted key path"),

@@ -15,7 +15,7 @@
 
 use crate::error::{check, ParamError};
 use crate::model::kinematics::wrap_angle;
-use nalgebra::{Matrix3, RowVector3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 /// The reference the attitude loop tracks.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,6 +61,11 @@ pub struct AttitudeFilter {
     input: Vector3<f64>,
     /// Rows ηf, η̇f, η̈f; one column per axis (φ, θ, ψ).
     state: Matrix3<f64>,
+    /// Per axis, the bit patterns of the last advanced column and its command, and the column
+    /// they produced: an axis at a fixed point (e.g. a held yaw whose η̇f, η̈f have decayed to a
+    /// subnormal fixed point, where every multiply costs a microcode assist) reuses the result
+    /// instead of recomputing it — the same IEEE operations on the same inputs, so bit-identical.
+    memo: [Option<([u64; 4], Vector3<f64>)>; 3],
 }
 
 impl AttitudeFilter {
@@ -83,6 +88,7 @@ impl AttitudeFilter {
             transition,
             input,
             state: Matrix3::zeros(),
+            memo: [None; 3],
         })
     }
 
@@ -118,6 +124,7 @@ impl AttitudeFilter {
 
     /// ηf = `eta` (the measured attitude), η̇f = η̈f = 0.
     pub fn reset(&mut self, eta: &Vector3<f64>) {
+        self.memo = [None; 3];
         self.state = Matrix3::zeros();
         self.state.set_row(0, &eta.transpose());
     }
@@ -146,8 +153,26 @@ impl AttitudeFilter {
                 let used = self.current();
                 let mut command = *eta_c;
                 command[2] = self.state[(0, 2)] + wrap_angle(eta_c[2] - self.state[(0, 2)]);
-                self.state = self.transition * self.state
-                    + self.input * RowVector3::new(command[0], command[1], command[2]);
+                // Column j of Φ S + Γ cᵀ is Φ S·j + Γ c_j (the same products and sums per entry
+                // as the matrix form).
+                for (j, memo) in self.memo.iter_mut().enumerate() {
+                    let column: Vector3<f64> = self.state.column(j).into_owned();
+                    let key = [
+                        column[0].to_bits(),
+                        column[1].to_bits(),
+                        column[2].to_bits(),
+                        command[j].to_bits(),
+                    ];
+                    let next = match memo {
+                        Some((k, out)) if *k == key => *out,
+                        _ => {
+                            let out = self.transition * column + self.input * command[j];
+                            *memo = Some((key, out));
+                            out
+                        }
+                    };
+                    self.state.set_column(j, &next);
+                }
                 used
             }
         }

@@ -184,6 +184,43 @@ mod tests {
     use super::*;
 
     #[test]
+    fn reused_columns_are_bit_identical_to_the_matrix_update() {
+        // A held command long enough for the decaying derivatives to reach their subnormal
+        // fixed point (the case the per-axis reuse serves), compared bit for bit with
+        // Φ S + Γ cᵀ computed as a whole matrix.
+        let (w, h) = (30.0, 0.001);
+        let mut f = AttitudeFilter::new(FilterKind::ThirdOrder { omega: w }, h).unwrap();
+        let (phi, gamma) = AttitudeFilter::discretise(w, h);
+        let start = Vector3::new(0.1, -0.2, 0.3);
+        f.reset(&start);
+        let mut s = Matrix3::zeros();
+        s.set_row(0, &start.transpose());
+        let mut subnormal_seen = false;
+        for k in 0..60_000 {
+            let c = if k < 30_000 {
+                Vector3::new(0.2 * (k as f64 * 1e-3).sin(), -0.1, 0.0)
+            } else {
+                Vector3::new(0.05, -0.1, 0.0)
+            };
+            f.update(&c);
+            let mut cmd = c;
+            cmd[2] = s[(0, 2)] + wrap_angle(c[2] - s[(0, 2)]);
+            s = phi * s + gamma * nalgebra::RowVector3::new(cmd[0], cmd[1], cmd[2]);
+            subnormal_seen |= s.iter().any(|v| v.is_subnormal());
+            let same = f
+                .state
+                .iter()
+                .zip(s.iter())
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+            assert!(same, "step {k}: {:?} vs {:?}", f.state, s);
+        }
+        assert!(
+            subnormal_seen,
+            "the held axes never reached subnormal values"
+        );
+    }
+
+    #[test]
     fn discretisation_matches_matrix_exponential_series() {
         // Independent check: Taylor series of e^{A h} to 30 terms (h small, converges fast).
         let (w, h) = (30.0, 0.004);

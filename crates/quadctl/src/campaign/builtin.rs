@@ -9,14 +9,10 @@ pub const BUILTIN: &[(&str, &str)] = &[(
 
 /// The text of the built-in campaign `name`.
 pub fn find(name: &str) -> Option<&'static str> {
-    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+    crate::scenario::builtin::find_in(BUILTIN, name)
 }
 
 /// The names of the built-in campaigns, for messages.
 pub fn names() -> String {
-    BUILTIN
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
+    crate::scenario::builtin::names_of(BUILTIN)
 }

@@ -24,14 +24,21 @@ pub const BUILTIN: &[(&str, &str)] = &[
 
 /// The text of the built-in scenario `name`.
 pub fn find(name: &str) -> Option<&'static str> {
-    BUILTIN.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+    find_in(BUILTIN, name)
 }
 
 /// The names of the built-in scenarios, for messages.
 pub fn names() -> String {
-    BUILTIN
-        .iter()
-        .map(|(n, _)| *n)
-        .collect::<Vec<_>>()
-        .join(", ")
+    names_of(BUILTIN)
+}
+
+/// The text of `name` in a table of embedded files (scenarios here, campaigns in
+/// `campaign::builtin`).
+pub fn find_in(table: &[(&str, &'static str)], name: &str) -> Option<&'static str> {
+    table.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
+
+/// The names of a table of embedded files, comma-separated, for messages.
+pub fn names_of(table: &[(&str, &str)]) -> String {
+    table.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
 }

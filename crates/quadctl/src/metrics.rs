@@ -211,44 +211,61 @@ pub fn compute(trace: &Trace) -> Metrics {
     acc.finish()
 }
 
-/// Running maxima of |e| per coordinate over the trailing final window: a monotone queue of
-/// (step, |e|) per coordinate, so the maximum over the rows with step ≥ last step − W is the
-/// front of each queue (the same rows as `Window::Last(FINAL_WINDOW_S)` of a whole trace).
+/// The maxima of |e| per coordinate over the trailing final window: the rows with
+/// step ≥ last step − W (the same rows as `Window::Last(FINAL_WINDOW_S)` of a whole trace).
+///
+/// A ring of the |e| of the last W + 1 rows pushed: pushing is one store per coordinate, and
+/// [`TrailingMax::max`] scans the ring once, keeping the entries whose step is in the window
+/// (the last W + 1 rows hold every row of the window, whether rows come one per plant step or
+/// more sparsely). A max is exact, so the order of the scan does not matter.
 #[derive(Debug, Clone)]
 struct TrailingMax {
     /// W: the window's length in plant steps, round(4 s / h).
     steps: u64,
-    queues: [std::collections::VecDeque<(u64, f64)>; 6],
+    /// (step, |e|) of the last `ring.len()` rows, the row pushed n-th at n mod len.
+    ring: Vec<(u64, [f64; 6])>,
+    /// Rows pushed so far.
+    pushed: u64,
+    /// The last step pushed.
+    last_step: u64,
 }
 
 impl TrailingMax {
     fn new(steps: u64) -> Self {
-        // At most W + 1 entries per queue when rows come one per step (a run's trace): reserved
-        // here, so pushing never allocates. The reservation is capped for a degenerate step.
+        // W + 1 slots, reserved here so that pushing never allocates; capped for a degenerate
+        // step (a window of more rows than the cap would then keep only the last 2²⁰ rows).
         let capacity = (steps.saturating_add(1)).min(1 << 20) as usize;
         Self {
             steps,
-            queues: std::array::from_fn(|_| std::collections::VecDeque::with_capacity(capacity)),
+            ring: Vec::with_capacity(capacity),
+            pushed: 0,
+            last_step: 0,
         }
     }
 
+    #[inline]
     fn push(&mut self, step: u64, e: &[f64; 6]) {
-        for (q, value) in self.queues.iter_mut().zip(e.map(f64::abs)) {
-            while q.back().is_some_and(|&(_, v)| v <= value) {
-                q.pop_back();
-            }
-            q.push_back((step, value));
-            while q
-                .front()
-                .is_some_and(|&(s, _)| s.saturating_add(self.steps) < step)
-            {
-                q.pop_front();
-            }
+        let entry = (step, e.map(f64::abs));
+        if self.ring.len() < self.ring.capacity() {
+            self.ring.push(entry);
+        } else {
+            let slot = (self.pushed % self.ring.len() as u64) as usize;
+            self.ring[slot] = entry;
         }
+        self.pushed += 1;
+        self.last_step = step;
     }
 
     fn max(&self) -> [f64; 6] {
-        std::array::from_fn(|i| self.queues[i].front().map_or(0.0, |&(_, v)| v.max(0.0)))
+        let first = self.last_step.saturating_sub(self.steps);
+        let mut max = [0.0f64; 6];
+        for (_, e) in self.ring.iter().filter(|(s, _)| *s >= first) {
+            for (m, v) in max.iter_mut().zip(e) {
+                // `f64::max` ignores a NaN, as the rows used are finite anyway.
+                *m = m.max(*v);
+            }
+        }
+        max
     }
 }
 
@@ -434,5 +451,52 @@ impl MetricsAccumulator {
 impl RowSink for MetricsAccumulator {
     fn push(&mut self, row: &TraceRow) {
         MetricsAccumulator::push(self, row);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::TrailingMax;
+
+    /// The maximum of |e| over the pushed rows with step ≥ last − W, by brute force.
+    fn brute(rows: &[(u64, [f64; 6])], w: u64) -> [f64; 6] {
+        let last = rows.last().map_or(0, |r| r.0);
+        let mut max = [0.0f64; 6];
+        for (_, e) in rows.iter().filter(|(s, _)| *s + w >= last) {
+            for (m, v) in max.iter_mut().zip(e) {
+                *m = m.max(v.abs());
+            }
+        }
+        max
+    }
+
+    #[test]
+    fn trailing_max_equals_the_brute_force_window_max() {
+        // Rows one per step and sparser (every 3rd step, with gaps), runs shorter than the
+        // window and many times longer (the ring wraps), signed values.
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        for w in [0u64, 1, 7, 50] {
+            for stride in [1u64, 3] {
+                for n in [1usize, 5, 51, 400] {
+                    let mut t = TrailingMax::new(w);
+                    let mut rows = Vec::new();
+                    let mut step = 0;
+                    for i in 0..n {
+                        step += stride + u64::from(stride > 1 && i % 5 == 0);
+                        let e: [f64; 6] = std::array::from_fn(|_| next());
+                        t.push(step, &e);
+                        rows.push((step, e));
+                        assert_eq!(t.max(), brute(&rows, w), "W {w}, stride {stride}, row {i}");
+                    }
+                }
+            }
+        }
+        assert_eq!(TrailingMax::new(10).max(), [0.0; 6]);
     }
 }

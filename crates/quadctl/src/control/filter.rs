@@ -61,8 +61,8 @@ pub struct AttitudeFilter {
     input: Vector3<f64>,
     /// Rows ηf, η̇f, η̈f; one column per axis (φ, θ, ψ).
     state: Matrix3<f64>,
-    /// Per axis, the bit patterns of the last advanced column and its command, and the column
-    /// they produced: an axis at a fixed point (e.g. a held yaw whose η̇f, η̈f have decayed to a
+    /// Per axis, the bit patterns of the last advanced column with a subnormal derivative and
+    /// its command, and the column they produced: an axis at a fixed point (e.g. a held yaw whose η̇f, η̈f have decayed to a
     /// subnormal fixed point, where every multiply costs a microcode assist) reuses the result
     /// instead of recomputing it — the same IEEE operations on the same inputs, so bit-identical.
     memo: [Option<([u64; 4], Vector3<f64>)>; 3],
@@ -157,19 +157,27 @@ impl AttitudeFilter {
                 // as the matrix form).
                 for (j, memo) in self.memo.iter_mut().enumerate() {
                     let column: Vector3<f64> = self.state.column(j).into_owned();
-                    let key = [
-                        column[0].to_bits(),
-                        column[1].to_bits(),
-                        column[2].to_bits(),
-                        command[j].to_bits(),
-                    ];
-                    let next = match memo {
-                        Some((k, out)) if *k == key => *out,
-                        _ => {
-                            let out = self.transition * column + self.input * command[j];
-                            *memo = Some((key, out));
-                            out
+                    let advance =
+                        |column: &Vector3<f64>| self.transition * column + self.input * command[j];
+                    // Only a column with a subnormal derivative is looked up (and remembered):
+                    // the comparison would cost more than the update of a normal column.
+                    let next = if column[1].is_subnormal() || column[2].is_subnormal() {
+                        let key = [
+                            column[0].to_bits(),
+                            column[1].to_bits(),
+                            column[2].to_bits(),
+                            command[j].to_bits(),
+                        ];
+                        match memo {
+                            Some((k, out)) if *k == key => *out,
+                            _ => {
+                                let out = advance(&column);
+                                *memo = Some((key, out));
+                                out
+                            }
                         }
+                    } else {
+                        advance(&column)
                     };
                     self.state.set_column(j, &next);
                 }

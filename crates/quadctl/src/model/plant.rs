@@ -157,7 +157,7 @@ impl Flat {
 /// The rigid-body right-hand side shared by (S7) and (S26): ṗ = v,
 /// m_p v̇ = `force_w` − m_p g e3 + F_d, q̇ = ½ q ⊗ [0, ω], J_p ω̇ = `torque_b` − ω × J_p ω + τ_d,
 /// with the applied force `force_w` [N, inertial] and torque `torque_b` [N·m, body].
-#[inline]
+#[inline(always)]
 pub(crate) fn rigid_body_rates(
     params: &PlantParams,
     x: &Flat,
@@ -223,7 +223,7 @@ impl Plant {
 
     /// (S7) at a flat state. R(q) e3 is computed as q e3 q* / ‖q‖², correct for the
     /// non-unit intermediate quaternions of the RK4 stages.
-    #[inline]
+    #[inline(always)]
     fn derivative(&self, x: &Flat, input: &AppliedInput, wrench: &Wrench) -> Flat {
         let (w, i, j, k) = (x.q.w, x.q.i, x.q.j, x.q.k);
         let norm2 = w * w + i * i + j * j + k * k;
@@ -243,7 +243,7 @@ impl Plant {
 
     /// One RK4 step of length `h` \[s\] with the input and the wrench held (zero-order hold,
     /// docs/simulation.md §2 step 5), then q renormalised.
-    #[inline]
+    #[inline(always)]
     pub fn step(
         &self,
         state: &PlantState,
@@ -258,7 +258,7 @@ impl Plant {
     /// time and state (`inputs(t_stage, state_stage)`, the stage attitude normalised). Used to
     /// apply a generalised torque continuously, τ_b = W(η)⁻ᵀ τ_η(t), when comparing with the
     /// design model; the simulator holds them constant ([`Plant::step`]).
-    #[inline]
+    #[inline(always)]
     pub fn step_with<F>(&self, state: &PlantState, t: f64, h: f64, inputs: F) -> PlantState
     where
         F: Fn(f64, &PlantState) -> (AppliedInput, Wrench),

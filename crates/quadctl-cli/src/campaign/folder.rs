@@ -199,11 +199,19 @@ impl Appender {
 /// Rewrites `path` with `rows` (sorted by the caller) under the campaign's header, through a
 /// temporary file renamed over it, so that a kill now loses nothing.
 pub fn write_sorted(c: &Campaign, path: &Path, rows: &[RunRow]) -> Result<(), FolderError> {
-    let mut text = csv_line::header(&c.columns());
-    for r in rows {
-        text.push_str(&csv_line::line(r));
-    }
+    use std::io::Write;
     let tmp = path.with_extension("csv.tmp");
-    std::fs::write(&tmp, text).map_err(|e| format!("{}: cannot write: {e}", tmp.display()))?;
+    let cannot_write = |e: std::io::Error| format!("{}: cannot write: {e}", tmp.display());
+    // Streamed line by line: the text of a large campaign is never held whole in memory.
+    let file = std::fs::File::create(&tmp).map_err(cannot_write)?;
+    let mut out = std::io::BufWriter::new(file);
+    out.write_all(csv_line::header(&c.columns()).as_bytes())
+        .map_err(cannot_write)?;
+    for r in rows {
+        out.write_all(csv_line::line(r).as_bytes())
+            .map_err(cannot_write)?;
+    }
+    out.flush().map_err(cannot_write)?;
+    drop(out);
     std::fs::rename(&tmp, path).map_err(|e| format!("{}: cannot rename: {e}", path.display()))
 }

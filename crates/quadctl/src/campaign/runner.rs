@@ -474,7 +474,11 @@ impl Campaign {
             MetricsAccumulator::new(sim.timing.plant_step()).with_allocation(sim.allocation());
         let run = sim.run_with(&mut acc);
         let m = acc.finish();
-        row.metrics = metric_values(&m).into_iter().map(|(_, v)| v).collect();
+        // Into a vector of its own size: collecting `metric_values(..).into_iter()` would reuse
+        // its 32-byte-pair buffer in place and keep 1 kB per row for the whole campaign.
+        let named = metric_values(&m);
+        row.metrics = Vec::with_capacity(named.len());
+        row.metrics.extend(named.into_iter().map(|(_, v)| v));
         row.termination = run.termination.kind().into();
         match &run.termination {
             Termination::Completed => {}

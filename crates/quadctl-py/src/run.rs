@@ -4,14 +4,14 @@
 use crate::error::scenario_error;
 use crate::guard::catch;
 use crate::scenario::{assignment, PyScenario};
-use numpy::{PyArray2, PyArrayMethods};
-use pyo3::exceptions::{PyImportError, PyRuntimeError};
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::exceptions::{PyImportError, PyMemoryError, PyRuntimeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use quadctl::error::ConfigError;
-use quadctl::metrics::{self, Metrics, MetricsFile, TimingFile};
+use quadctl::metrics::{self, Metrics, MetricsAccumulator, MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
-use quadctl::sim::{RunOutput, Trace, TraceColumns};
+use quadctl::sim::{ColumnWriter, RunOutput, Simulation, Trace};
 use std::mem::MaybeUninit;
 
 /// The result of [`run`].
@@ -82,14 +82,8 @@ impl PyRun {
 struct RunData {
     metrics_json: String,
     timing_json: String,
-    /// The run itself: its trace is copied into numpy afterwards.
-    run: RunOutput,
-}
-
-/// Why [`simulate`] failed.
-enum SimulateError {
-    Config(quadctl::error::ConfigError),
-    Output(String),
+    /// Trace rows written into the table.
+    rows: usize,
 }
 
 /// What `quadctl run` computes before it writes its files
@@ -98,58 +92,53 @@ fn run_thinned(s: &Scenario) -> Result<(RunOutput, Metrics), ConfigError> {
     Ok(s.build()?.run_logged(s.simulation.log_every))
 }
 
-fn simulate(s: &Scenario) -> Result<RunData, SimulateError> {
-    let (run, m) = run_thinned(s).map_err(SimulateError::Config)?;
+/// Runs `sim` (built from `s`) with the metrics accumulated online and the rows `trace.csv`
+/// holds written straight into `table` ([`ColumnWriter`]: `rows` slots per column, in
+/// `sim.trace_columns()` order), the same rows and metrics as [`run_thinned`]. Slots past
+/// the rows of a run cut short are set to NaN, so no slot is left unwritten.
+fn simulate(
+    s: &Scenario,
+    mut sim: Simulation,
+    rows: usize,
+    table: &mut [MaybeUninit<f64>],
+) -> Result<RunData, String> {
+    let h = sim.timing.plant_step();
+    let writer = ColumnWriter::new(sim.trace_columns(), s.simulation.log_every, rows, table)
+        .map_err(|e| e.to_string())?;
+    let mut sink = (
+        MetricsAccumulator::new(h).with_allocation(sim.allocation()),
+        writer,
+    );
+    let end = sim.run_with(&mut sink);
+    let (acc, writer) = sink;
+    let (written, _) = writer.finish();
+    if written < rows {
+        // `rows` ≥ 1 here (written < rows).
+        for column in table.chunks_exact_mut(rows) {
+            for slot in &mut column[written..] {
+                slot.write(f64::NAN);
+            }
+        }
+    }
+    let m = acc.finish();
+    let run = RunOutput::new(
+        Trace {
+            rows: Vec::new(),
+            plant_step: h,
+        },
+        end,
+    );
     let times = metrics::control_time(&run.control_times);
-    let output = |e: serde_json::Error| SimulateError::Output(e.to_string());
+    let json = |e: serde_json::Error| e.to_string();
     let metrics_json = MetricsFile::new(s, &run.termination, &m)
         .to_json()
-        .map_err(output)?;
-    let timing_json = TimingFile::new(s, &run, &times).to_json().map_err(output)?;
+        .map_err(json)?;
+    let timing_json = TimingFile::new(s, &run, &times).to_json().map_err(json)?;
     Ok(RunData {
         metrics_json,
         timing_json,
-        run,
+        rows: written,
     })
-}
-
-/// Rows transposed at a time by [`fill_columns`]: 256 rows of ~50 values (~100 kB) stay in
-/// the cache while each column's 2 kB run is written.
-const BLOCK_ROWS: usize = 256;
-
-/// Writes the rows `trace.csv` holds (every `log_every`-th and the last) into `table`, column
-/// after column (`columns.len()` columns of `n` values each; `n` is the logged row count), a
-/// block of rows at a time so that the writes run along the columns.
-fn fill_columns(
-    trace: &Trace,
-    columns: &TraceColumns,
-    log_every: u64,
-    n: usize,
-    table: &mut [MaybeUninit<f64>],
-) {
-    let width = columns.len();
-    let mut block: Vec<f64> = Vec::with_capacity(BLOCK_ROWS * width);
-    let mut rows = trace.logged_rows(log_every);
-    let mut start = 0;
-    loop {
-        block.clear();
-        for r in rows.by_ref().take(BLOCK_ROWS) {
-            columns.extend_row(r, &mut block);
-        }
-        let count = block.len() / width.max(1);
-        if count == 0 {
-            break;
-        }
-        for (c, column) in table.chunks_exact_mut(n).enumerate() {
-            for (slot, row) in column[start..start + count]
-                .iter_mut()
-                .zip(block.chunks_exact(width))
-            {
-                slot.write(row[c]);
-            }
-        }
-        start += count;
-    }
 }
 
 /// Runs `scenario` (with `controller.kind` set to `controller` if given) with the GIL released.
@@ -178,54 +167,51 @@ pub fn run(
         None => scenario.clone(),
     };
     let s = scenario.get().scenario.clone();
-    let log_every = s.simulation.log_every;
-    let data = py.detach(move || catch(move || simulate(&s)))?;
-    let data = match data {
-        Ok(d) => d,
-        Err(SimulateError::Config(e)) => {
-            return Err(scenario_error(
-                py,
-                e.to_string(),
-                Some(e.key.clone()),
-                e.rule.to_string(),
-            ))
-        }
-        Err(SimulateError::Output(e)) => return Err(PyRuntimeError::new_err(e)),
-    };
+    let config_error =
+        |e: ConfigError| scenario_error(py, e.to_string(), Some(e.key.clone()), e.rule.to_string());
+    let sim = s.build().map_err(config_error)?;
+    let trace_columns = sim.trace_columns();
+    let names: Vec<&'static str> = trace_columns.names().collect();
+    let capacity = ColumnWriter::rows_for(sim.timing.steps, s.simulation.log_every);
+
+    // The trace: one (columns, rows) table in a Rust vector, written row block by row block
+    // while the run goes, with the GIL released, then handed to numpy without a copy; each
+    // column is a contiguous view of one of its rows. (A vector from Rust's allocator reuses
+    // the memory of the previous run's table; an array numpy allocates is fresh memory, and
+    // its page faults cost ~30 % more than the writing itself.)
+    let len = names.len() * capacity;
+    let mut storage: Vec<f64> = Vec::new();
+    storage.try_reserve_exact(len).map_err(|_| {
+        PyMemoryError::new_err(format!(
+            "no memory for a trace of {} columns × {capacity} rows",
+            names.len()
+        ))
+    })?;
+    let (mut storage, data) = py.detach(move || {
+        catch(move || {
+            let data = simulate(&s, sim, capacity, &mut storage.spare_capacity_mut()[..len]);
+            (storage, data)
+        })
+    })?;
+    // An error here is one of writing the output (it cannot happen for a built scenario).
+    let data = data.map_err(PyRuntimeError::new_err)?;
+    // SAFETY: the capacity is at least `len`, and `simulate` returned Ok, so it wrote every one
+    // of the first `len` slots (the rows of the run, then NaN after a run cut short).
+    unsafe { storage.set_len(len) };
+    let table = PyArray1::from_vec(py, storage).reshape([names.len(), capacity])?;
     let json = py.import("json")?;
     let metrics = json.call_method1("loads", (data.metrics_json,))?;
     let timing = json.call_method1("loads", (data.timing_json,))?;
     let termination = metrics.get_item("termination")?.call_method0("copy")?;
-
-    // The trace: one (columns, rows) array that numpy allocates (for a large array numpy asks
-    // the kernel for huge pages, so filling it costs a few page faults, not thousands), filled
-    // with the GIL released; each column is a contiguous view of one of its rows.
-    let trace_columns = data.run.trace_columns();
-    let names: Vec<&'static str> = trace_columns.names().collect();
-    let rows = data.run.trace.logged_rows(log_every).count();
-    // SAFETY: `new` leaves the data uninitialised; it is only written, through `MaybeUninit`
-    // slots, and `fill_columns` writes every element (each of the `names.len()` columns gets
-    // all `rows` logged rows) before Python can see the array (if it panicked, the array is
-    // dropped unseen).
-    let table = unsafe { PyArray2::<f64>::new(py, [names.len(), rows], false) };
-    {
-        // SAFETY: the array was created just above, C-contiguous with `names.len() * rows`
-        // elements, and no Python code has seen it yet, so this is the only reference to its
-        // data while it is filled.
-        let slice = unsafe {
-            std::slice::from_raw_parts_mut(
-                table.data().cast::<MaybeUninit<f64>>(),
-                names.len() * rows,
-            )
-        };
-        let run = data.run;
-        py.detach(move || {
-            catch(move || fill_columns(&run.trace, &trace_columns, log_every, rows, slice))
-        })?;
-    }
     let trace = PyDict::new(py);
     for (c, name) in names.iter().enumerate() {
-        trace.set_item(name, table.get_item(c)?)?;
+        let column = table.get_item(c)?;
+        let column = if data.rows < capacity {
+            column.get_item(pyo3::types::PySlice::new(py, 0, data.rows as isize, 1))?
+        } else {
+            column
+        };
+        trace.set_item(name, column)?;
     }
     Ok(PyRun {
         termination: termination.unbind(),
@@ -259,66 +245,4 @@ pub fn time_simulation(py: Python<'_>, scenario: &Bound<'_, PyScenario>) -> PyRe
         })
     })?;
     timed.map_err(|e| scenario_error(py, e.to_string(), Some(e.key.clone()), e.rule.to_string()))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use quadctl::sim::{ColumnGroup, BASE_COLUMNS};
-
-    /// A trace of `n` rows whose values differ from row to row.
-    fn trace(n: u64) -> Trace {
-        let mut scenario: Scenario =
-            toml::from_str(quadctl::scenario::builtin::find("circle").unwrap()).unwrap();
-        scenario.duration_s = n as f64 * 0.001;
-        let trace = scenario.build().unwrap().run().trace;
-        assert_eq!(trace.rows.len() as u64, n + 1);
-        trace
-    }
-
-    /// Column `c` of every logged row, read through `extend_row` one row at a time.
-    fn expected(trace: &Trace, columns: &TraceColumns, log_every: u64) -> Vec<Vec<f64>> {
-        let rows: Vec<Vec<f64>> = trace
-            .logged_rows(log_every)
-            .map(|r| {
-                let mut v = Vec::new();
-                columns.extend_row(r, &mut v);
-                v
-            })
-            .collect();
-        (0..columns.len())
-            .map(|c| rows.iter().map(|r| r[c]).collect())
-            .collect()
-    }
-
-    #[test]
-    fn columns_hold_the_logged_rows_across_blocks() {
-        const EXTRA: ColumnGroup = ColumnGroup {
-            names: &["t_twice"],
-            fill: |row, out| out[0] = 2.0 * row.t,
-        };
-        // 600 steps: more than two blocks of rows, with a partial last block.
-        let trace = trace(600);
-        for columns in [
-            TraceColumns::default(),
-            TraceColumns::new(&[BASE_COLUMNS, EXTRA]),
-        ] {
-            for log_every in [1, 7, 1000] {
-                let n = trace.logged_rows(log_every).count();
-                let mut table = vec![MaybeUninit::new(f64::NAN); n * columns.len()];
-                fill_columns(&trace, &columns, log_every, n, &mut table);
-                // SAFETY: every slot was initialised (to NaN, then to its value).
-                let table: Vec<f64> = table.iter().map(|v| unsafe { v.assume_init() }).collect();
-                let got: Vec<Vec<f64>> = table.chunks_exact(n).map(<[f64]>::to_vec).collect();
-                let want = expected(&trace, &columns, log_every);
-                // Bit for bit (the values include no NaN, so == is exact here).
-                assert_eq!(
-                    got,
-                    want,
-                    "log_every {log_every}, {} columns",
-                    columns.len()
-                );
-            }
-        }
-    }
 }

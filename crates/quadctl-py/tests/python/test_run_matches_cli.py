@@ -79,6 +79,30 @@ def test_a_diverging_run_returns_its_termination():
     assert len(run.trace["t_s"]) >= 1
 
 
+def test_a_run_cut_short_has_the_rows_of_the_cli_trace(quadctl_bin, tmp_path):
+    # Five times the mass: the vehicle falls and the run stops at t = 4.631 s, between two
+    # logged rows (every 7th): the trace ends with the last row, as trace.csv does.
+    values = {"plant.mass_scale": 5.0, "simulation.log_every": 7}
+    cmd = [str(quadctl_bin), "run", "circle", "--out", str(tmp_path)]
+    for key, value in values.items():
+        cmd += ["--set", f"{key}={value}"]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    assert done.returncode != 0 and "diverged" in done.stderr, done.stderr
+    with open(tmp_path / "trace.csv", newline="") as f:
+        rows = list(csv.reader(f))[1:]
+    with open(tmp_path / "metrics.json") as f:
+        cli_metrics = json.load(f)
+    run = quadctl.run(quadctl.Scenario.load("circle").with_values(values))
+    assert run.termination["kind"] == "diverged" and run.termination["t_s"] > 4.0
+    assert run.metrics == cli_metrics
+    columns = np.array([[float(v) for v in row] for row in rows]).T
+    assert len(rows) < 40001 // 7
+    for name, column in zip(quadctl.TRACE_COLUMNS, columns):
+        got = run.trace[name]
+        assert got.flags["C_CONTIGUOUS"], name
+        np.testing.assert_array_equal(got, column, err_msg=name)
+
+
 def test_trace_frame_is_a_dataframe_of_the_trace():
     pandas = pytest.importorskip("pandas")
     run = quadctl.run(quadctl.Scenario.load("circle").with_values({"duration_s": 2.0}))

@@ -7,8 +7,9 @@
 //! ([`RunOutput::trace_columns`] says which groups a run has). The rows written are every
 //! `log_every`-th and always the last ([`Trace::logged_rows`]).
 
-use super::runner::RunOutput;
+use super::runner::{RunOutput, Simulation};
 use super::trace::{Trace, TraceRow};
+use crate::model::allocation::AllocationMode;
 use std::fmt;
 
 /// The columns of every trace: the normative ones (docs/simulation.md §3), in order, then ours.
@@ -202,10 +203,23 @@ impl TraceColumns {
 
     /// Appends the [`TraceColumns::len`] values of `row`, in column order, to `out`.
     pub fn extend_row(&self, row: &TraceRow, out: &mut Vec<f64>) {
+        let start = out.len();
+        out.resize(start + self.len(), 0.0);
+        self.fill_row(row, &mut out[start..]);
+    }
+
+    /// Writes the values of `row`, in column order, into `out`, which has
+    /// [`TraceColumns::len`] entries (a shorter `out` gets the first columns only).
+    #[inline]
+    pub fn fill_row(&self, row: &TraceRow, out: &mut [f64]) {
+        let mut rest = out;
         for g in &self.groups {
-            let start = out.len();
-            out.resize(start + g.names.len(), 0.0);
-            (g.fill)(row, &mut out[start..]);
+            let n = g.names.len().min(rest.len());
+            let (head, tail) = rest.split_at_mut(n);
+            if n == g.names.len() {
+                (g.fill)(row, head);
+            }
+            rest = tail;
         }
     }
 }
@@ -224,14 +238,30 @@ impl Trace {
     }
 }
 
+impl TraceColumns {
+    /// The columns of a trace on the plant that `allocation` names ([`RunOutput::allocation`]):
+    /// [`BASE_COLUMNS`], then [`ROTOR_GROUP`] on the rotor plant (`Some`).
+    pub fn for_plant(allocation: Option<AllocationMode>) -> Self {
+        match allocation {
+            None => TraceColumns::default(),
+            Some(_) => TraceColumns::new(&[BASE_COLUMNS, ROTOR_GROUP]),
+        }
+    }
+}
+
 impl RunOutput {
     /// The columns of this run's trace: [`BASE_COLUMNS`], then [`ROTOR_GROUP`] when it flew the
     /// rotor plant.
     pub fn trace_columns(&self) -> TraceColumns {
-        match self.allocation {
-            None => TraceColumns::default(),
-            Some(_) => TraceColumns::new(&[BASE_COLUMNS, ROTOR_GROUP]),
-        }
+        TraceColumns::for_plant(self.allocation)
+    }
+}
+
+impl Simulation {
+    /// The columns its trace will have ([`RunOutput::trace_columns`] of its run), known before
+    /// it runs.
+    pub fn trace_columns(&self) -> TraceColumns {
+        TraceColumns::for_plant(self.allocation())
     }
 }
 

@@ -332,8 +332,15 @@ impl Simulation {
                 ));
             }
         }
-        // ‖d‖ scaled by its largest entry, so that a 1e200 m error does not overflow to ∞.
         let d = state.body.position - sample.position;
+        // Fast path: ‖d‖² well inside the limit (the 1 % margin is far above the rounding of
+        // either form of ‖d‖), so the scaled norm below would not exceed it either.
+        let n2 = d.norm_squared();
+        let inside = 0.99 * self.limits.max_position_error;
+        if n2 < inside * inside {
+            return None;
+        }
+        // ‖d‖ scaled by its largest entry, so that a 1e200 m error does not overflow to ∞.
         let scale = d.amax();
         let error = if scale > 0.0 && scale.is_finite() {
             scale * (d / scale).norm()

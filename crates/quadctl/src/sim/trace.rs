@@ -64,20 +64,24 @@ pub struct TraceRow {
 impl TraceRow {
     /// Every number of the row finite.
     pub fn is_finite(&self) -> bool {
-        let v = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
-        self.t.is_finite()
-            && v(&self.position)
-            && v(&self.velocity)
-            && v(&self.eta)
-            && v(&self.body_rate)
-            && v(&self.position_ref)
-            && v(&self.velocity_ref)
-            && v(&self.eta_ref)
-            && self.thrust_cmd.is_finite()
-            && v(&self.torque_cmd)
-            && self.thrust.is_finite()
-            && v(&self.torque_body)
-            && v(&self.eta_cmd)
+        // x · 0 is 0 for a finite x and NaN for ±∞ or NaN, so the sum is 0 exactly when every
+        // value is finite: one branch-free pass instead of a test per value (the accumulator
+        // asks this of every row).
+        let v = |x: &Vector3<f64>| x.x * 0.0 + x.y * 0.0 + x.z * 0.0;
+        let zero = self.t * 0.0
+            + v(&self.position)
+            + v(&self.velocity)
+            + v(&self.eta)
+            + v(&self.body_rate)
+            + v(&self.position_ref)
+            + v(&self.velocity_ref)
+            + v(&self.eta_ref)
+            + self.thrust_cmd * 0.0
+            + v(&self.torque_cmd)
+            + self.thrust * 0.0
+            + v(&self.torque_body)
+            + v(&self.eta_cmd);
+        zero == 0.0
     }
 
     /// Position error p − ξr [m].
@@ -98,4 +102,70 @@ pub struct Trace {
     pub rows: Vec<TraceRow>,
     /// The plant step h of the rows [s].
     pub plant_step: f64,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every f64 field [`TraceRow::is_finite`] covers, as a mutable reference.
+    fn fields(r: &mut TraceRow) -> Vec<&mut f64> {
+        let mut out: Vec<&mut f64> = vec![&mut r.t, &mut r.thrust_cmd, &mut r.thrust];
+        for v in [
+            &mut r.position,
+            &mut r.velocity,
+            &mut r.eta,
+            &mut r.body_rate,
+            &mut r.position_ref,
+            &mut r.velocity_ref,
+            &mut r.eta_ref,
+            &mut r.torque_cmd,
+            &mut r.torque_body,
+            &mut r.eta_cmd,
+        ] {
+            out.extend(v.iter_mut());
+        }
+        out
+    }
+
+    fn row(value: f64) -> TraceRow {
+        let v = Vector3::repeat(value);
+        TraceRow {
+            step: 3,
+            t: value,
+            position: v,
+            velocity: -v,
+            eta: v,
+            body_rate: -v,
+            position_ref: v,
+            velocity_ref: v,
+            eta_ref: -v,
+            thrust_cmd: value,
+            torque_cmd: v,
+            thrust: -value,
+            torque_body: v,
+            eta_cmd: v,
+            actuator_saturated: false,
+            position_update: false,
+            thrust_limited: false,
+            tilt_limited: false,
+            rotors: RotorRow::default(),
+        }
+    }
+
+    #[test]
+    fn a_row_is_finite_unless_one_of_its_values_is_not() {
+        // The largest finite values, their negatives and subnormals count as finite.
+        for value in [0.0, -0.0, 1.5, f64::MAX, f64::MIN_POSITIVE / 4.0] {
+            assert!(row(value).is_finite(), "{value}");
+        }
+        assert_eq!(fields(&mut row(1.0)).len(), 33);
+        for i in 0..33 {
+            for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+                let mut r = row(f64::MAX);
+                *fields(&mut r).swap_remove(i) = bad;
+                assert!(!r.is_finite(), "field {i} = {bad}");
+            }
+        }
+    }
 }

@@ -93,3 +93,35 @@ fn presets_fly_the_circle_on_rotors_with_their_tuning() {
         assert!(last < 0.01, "{preset}: {last} m");
     }
 }
+
+/// The built-in `hover-gusty` (the Hummingbird holding 2 m for 60 s in moderate Dryden
+/// turbulence on its rotors, `prioritized` allocation): it completes, the turbulence blows
+/// (the wind speed varies by more than 1 m/s over the run), and the hover holds — position-error
+/// RMS below 0.08 m and never more than 0.2 m off.
+#[test]
+#[cfg_attr(debug_assertions, ignore = "one 60 s rotor run: run with --release")]
+fn hover_gusty_holds_its_hover_in_moderate_turbulence() {
+    use quadctl::analysis::max_error;
+    let out = common::builtin("hover-gusty").build().unwrap().run();
+    assert_eq!(out.termination, Termination::Completed);
+    let rms = rms_error(&out.trace, Window::All, Signal::Position);
+    let max = max_error(&out.trace, Window::All, Signal::Position);
+    let speeds: Vec<f64> = out
+        .trace
+        .rows
+        .iter()
+        .map(|r| r.rotors.wind.norm())
+        .collect();
+    let (lo, hi) = speeds
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    let m = metrics::compute_run(&out);
+    println!(
+        "hover-gusty: position RMS {rms:.4} m, max {max:.4} m, wind speed {lo:.2}–{hi:.2} m/s, \
+         rotor saturation {:.3}",
+        m.rotor_saturation_fraction.unwrap()
+    );
+    assert!(hi - lo > 1.0, "wind speed {lo}–{hi} m/s");
+    assert!(rms < 0.08, "RMS {rms} m");
+    assert!(max < 0.2, "max {max} m");
+}

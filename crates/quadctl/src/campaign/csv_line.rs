@@ -18,11 +18,19 @@ pub fn number(x: f64) -> String {
     }
 }
 
-/// A value as a field: numbers as [`number`] (an integer as itself), words and booleans bare,
-/// arrays in TOML spelling.
+/// A value as a field: numbers as [`number`] (an integer as itself, a float with a decimal
+/// point or an exponent), words and booleans bare, arrays in TOML spelling.
 pub fn value_field(v: &Value) -> String {
     match v {
-        Value::Float(x) => number(*x),
+        // A float keeps a decimal point, so that it reads back as a float: `1.0`, not `1`
+        // (an integer), and `-0.0`, not `-0`.
+        Value::Float(x) => {
+            let mut text = number(*x);
+            if text.parse::<i64>().is_ok() || text == "-0" {
+                text.push_str(".0");
+            }
+            text
+        }
         Value::Integer(i) => i.to_string(),
         Value::Bool(b) => b.to_string(),
         Value::String(s) => s.clone(),
@@ -161,6 +169,9 @@ mod tests {
             values: vec![
                 Value::Float(0.1 + 0.2),
                 Value::Integer(-3),
+                Value::Float(1.0),
+                Value::Float(-0.0),
+                Value::Float(5e20),
                 Value::String("qp".into()),
             ],
             termination: "diverged".into(),
@@ -169,8 +180,11 @@ mod tests {
         };
         let text = line(&row);
         assert!(text.ends_with('\n'));
-        let back = parse(text.trim_end_matches('\n'), 3, 5).unwrap();
+        let back = parse(text.trim_end_matches('\n'), 6, 5).unwrap();
         assert_eq!(back.values, row.values);
+        // A float stays a float (1.0 is not read back as the integer 1), its sign included.
+        assert!(text.contains(",1.0,") && text.contains(",-0.0,"), "{text}");
+        assert!(matches!(back.values[3], Value::Float(z) if z.to_bits() == (-0.0f64).to_bits()));
         assert_eq!(back.base, row.base);
         assert_eq!(back.controller, row.controller);
         for (a, b) in back.metrics.iter().zip(&row.metrics) {
@@ -179,7 +193,7 @@ mod tests {
         // A line cut anywhere short of its end is refused.
         for cut in 1..text.len() - 1 {
             if let Some(r) = text.get(..cut) {
-                let p = parse(r, 3, 5);
+                let p = parse(r, 6, 5);
                 assert!(p.is_none(), "{r}");
             }
         }

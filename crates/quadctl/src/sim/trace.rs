@@ -64,24 +64,20 @@ pub struct TraceRow {
 impl TraceRow {
     /// Every number of the row finite.
     pub fn is_finite(&self) -> bool {
-        // x · 0 is 0 for a finite x and NaN for ±∞ or NaN, so the sum is 0 exactly when every
-        // value is finite: one branch-free pass instead of a test per value (the accumulator
-        // asks this of every row).
-        let v = |x: &Vector3<f64>| x.x * 0.0 + x.y * 0.0 + x.z * 0.0;
-        let zero = self.t * 0.0
-            + v(&self.position)
-            + v(&self.velocity)
-            + v(&self.eta)
-            + v(&self.body_rate)
-            + v(&self.position_ref)
-            + v(&self.velocity_ref)
-            + v(&self.eta_ref)
-            + self.thrust_cmd * 0.0
-            + v(&self.torque_cmd)
-            + self.thrust * 0.0
-            + v(&self.torque_body)
-            + v(&self.eta_cmd);
-        zero == 0.0
+        let v = |x: &Vector3<f64>| x.iter().all(|c| c.is_finite());
+        self.t.is_finite()
+            && v(&self.position)
+            && v(&self.velocity)
+            && v(&self.eta)
+            && v(&self.body_rate)
+            && v(&self.position_ref)
+            && v(&self.velocity_ref)
+            && v(&self.eta_ref)
+            && self.thrust_cmd.is_finite()
+            && v(&self.torque_cmd)
+            && self.thrust.is_finite()
+            && v(&self.torque_body)
+            && v(&self.eta_cmd)
     }
 
     /// Position error p − ξr [m].

@@ -6,18 +6,35 @@
 
 use std::ops::{Add, Mul};
 
+/// The right-hand side ẋ = f(t, x) of [`rk4_step`]: any `Fn(f64, &S) -> S`, or a type of
+/// its own whose `rates` is always inlined (the plant's step with its input held, so that the
+/// four stages are inlined into the simulator's loop and their states stay in registers).
+pub trait Rates<S> {
+    /// ẋ at (t, x).
+    fn rates(&self, t: f64, x: &S) -> S;
+}
+
+impl<S, F: Fn(f64, &S) -> S> Rates<S> for F {
+    #[inline(always)]
+    fn rates(&self, t: f64, x: &S) -> S {
+        self(t, x)
+    }
+}
+
 /// x(t + h) by RK4 for ẋ = f(t, x). `f` must be pure: it is called four times per step, at
 /// t, t + h/2 (twice) and t + h.
-#[inline]
+// `always`: inlined into the plant step, and that into the simulator loop (bit-identical:
+// inlining changes no IEEE operation).
+#[inline(always)]
 pub fn rk4_step<S, F>(x: &S, t: f64, h: f64, f: F) -> S
 where
     S: Copy + Add<Output = S> + Mul<f64, Output = S>,
-    F: Fn(f64, &S) -> S,
+    F: Rates<S>,
 {
-    let k1 = f(t, x);
-    let k2 = f(t + 0.5 * h, &(*x + k1 * (0.5 * h)));
-    let k3 = f(t + 0.5 * h, &(*x + k2 * (0.5 * h)));
-    let k4 = f(t + h, &(*x + k3 * h));
+    let k1 = f.rates(t, x);
+    let k2 = f.rates(t + 0.5 * h, &(*x + k1 * (0.5 * h)));
+    let k3 = f.rates(t + 0.5 * h, &(*x + k2 * (0.5 * h)));
+    let k4 = f.rates(t + h, &(*x + k3 * h));
     *x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0)
 }
 

@@ -17,7 +17,7 @@ use super::kinematics::{
     euler_and_trig_from_quaternion, euler_from_quaternion, quaternion_from_euler, EulerTrig,
 };
 use super::params::PlantParams;
-use crate::integrate::rk4_step;
+use crate::integrate::{rk4_step, Rates};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::ops::{Add, Mul};
 
@@ -251,7 +251,12 @@ impl Plant {
         wrench: &Wrench,
         h: f64,
     ) -> PlantState {
-        self.step_with(state, 0.0, h, |_, _| (*input, *wrench))
+        let held = HeldInput {
+            plant: self,
+            input,
+            wrench,
+        };
+        rk4_step(&Flat::from_state(state), 0.0, h, held).into_state()
     }
 
     /// One RK4 step from time `t` \[s\] where the input and the wrench may depend on the stage
@@ -264,10 +269,25 @@ impl Plant {
         F: Fn(f64, &PlantState) -> (AppliedInput, Wrench),
     {
         let x = Flat::from_state(state);
-        let y = rk4_step(&x, t, h, |ts, s| {
+        let y = rk4_step(&x, t, h, |ts, s: &Flat| {
             let (input, wrench) = inputs(ts, &s.stage_state());
             self.derivative(s, &input, &wrench)
         });
         y.into_state()
+    }
+}
+
+/// (S7) with the input and the wrench held over the step ([`Plant::step`]): the same
+/// operations as [`Plant::step_with`] with constant inputs, always inlined into the RK4 stages.
+struct HeldInput<'a> {
+    plant: &'a Plant,
+    input: &'a AppliedInput,
+    wrench: &'a Wrench,
+}
+
+impl Rates<Flat> for HeldInput<'_> {
+    #[inline(always)]
+    fn rates(&self, _t: f64, x: &Flat) -> Flat {
+        self.plant.derivative(x, self.input, self.wrench)
     }
 }

@@ -271,7 +271,7 @@ impl RotorPlant {
             body: Flat::from_state(&state.body),
             omega: if lag { state.rotor_speeds } else { commands },
         };
-        let y = rk4_step(&x, 0.0, h, |_, s| {
+        let y = rk4_step(&x, 0.0, h, |_, s: &RotorFlat| {
             let stage = s.body.stage_state();
             let w = self.wrench(&stage.attitude, &s.body.v, &s.body.w, &s.omega, wind_w);
             let force_w = stage.attitude.transform_vector(&w.force_b);

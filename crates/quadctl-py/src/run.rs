@@ -177,8 +177,8 @@ pub fn run(
     // The trace: one (columns, rows) table in a Rust vector, written row block by row block
     // while the run goes, with the GIL released, then handed to numpy without a copy; each
     // column is a contiguous view of one of its rows. (A vector from Rust's allocator reuses
-    // the memory of the previous run's table; an array numpy allocates is fresh memory, and
-    // its page faults cost ~30 % more than the writing itself.)
+    // the memory of the previous run's table; an array numpy allocates is fresh pages, whose
+    // faults every run paid: 1.10× the CLI's simulation time, against 1.06× this way.)
     let len = names.len() * capacity;
     let mut storage: Vec<f64> = Vec::new();
     storage.try_reserve_exact(len).map_err(|_| {

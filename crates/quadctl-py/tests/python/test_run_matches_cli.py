@@ -18,13 +18,17 @@ CASES = [
 ]
 
 
-def cli_run(quadctl_bin, name, controller, values, out):
+def cli_command(quadctl_bin, name, controller, values, out):
     cmd = [str(quadctl_bin), "run", name, "--out", str(out)]
     if controller:
         cmd += ["--controller", controller]
     for key, value in values.items():
         cmd += ["--set", f"{key}={value}"]
-    done = subprocess.run(cmd, capture_output=True, text=True)
+    return subprocess.run(cmd, capture_output=True, text=True)
+
+
+def cli_run(quadctl_bin, name, controller, values, out):
+    done = cli_command(quadctl_bin, name, controller, values, out)
     assert done.returncode == 0, done.stderr
     with open(out / "metrics.json") as f:
         metrics = json.load(f)
@@ -83,10 +87,7 @@ def test_a_run_cut_short_has_the_rows_of_the_cli_trace(quadctl_bin, tmp_path):
     # Five times the mass: the vehicle falls and the run stops at t = 4.631 s, between two
     # logged rows (every 7th): the trace ends with the last row, as trace.csv does.
     values = {"plant.mass_scale": 5.0, "simulation.log_every": 7}
-    cmd = [str(quadctl_bin), "run", "circle", "--out", str(tmp_path)]
-    for key, value in values.items():
-        cmd += ["--set", f"{key}={value}"]
-    done = subprocess.run(cmd, capture_output=True, text=True)
+    done = cli_command(quadctl_bin, "circle", None, values, tmp_path)
     assert done.returncode != 0 and "diverged" in done.stderr, done.stderr
     with open(tmp_path / "trace.csv", newline="") as f:
         rows = list(csv.reader(f))[1:]

@@ -43,7 +43,29 @@ pub fn write(plot: &Plot, dir: &Path) -> Result<[PathBuf; 2]> {
     Ok([svg, png])
 }
 
-type DrawResult = std::result::Result<(), Box<dyn std::error::Error + Send + Sync>>;
+pub(super) type DrawResult = std::result::Result<(), Box<dyn std::error::Error + Send + Sync>>;
+
+/// The legend every figure draws: upper right, on a translucent white box with a black border,
+/// in `family` at `size` pt.
+pub(super) fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    family: &str,
+    size: u32,
+) -> DrawResult
+where
+    DB: DrawingBackend + 'a,
+    DB::ErrorType: 'static,
+    CT: plotters::coord::CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .label_font((family, size))
+        .draw()?;
+    Ok(())
+}
 
 fn draw<DB: DrawingBackend>(plot: &Plot, root: DrawingArea<DB, Shift>) -> DrawResult
 where
@@ -182,13 +204,7 @@ where
         }
     }
     if legend {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font((FAMILY, 14))
-            .draw()?;
+        draw_legend(&mut chart, FAMILY, 14)?;
     }
     Ok(())
 }
@@ -246,12 +262,6 @@ where
             .label(s.label.as_str())
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], st));
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .label_font((FAMILY, 15))
-        .draw()?;
+    draw_legend(&mut chart, FAMILY, 15)?;
     Ok(())
 }

@@ -1,6 +1,7 @@
 //! Scatter figures: a grid of panels, each with groups of points (one colour per group) and
 //! marked points drawn as crosses (the campaign's divergences).
 
+use super::render::{draw_legend, DrawResult};
 use super::Rgb;
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -39,8 +40,6 @@ pub struct Scatter {
     /// Panels, row by row.
     pub panels: Vec<ScatterPanel>,
 }
-
-type DrawResult = std::result::Result<(), Box<dyn std::error::Error + Send + Sync>>;
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values
@@ -122,13 +121,7 @@ where
             }
         }
         if k == 0 {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK)
-                .label_font((family, 12))
-                .draw()?;
+            draw_legend(&mut chart, family, 12)?;
         }
     }
     Ok(())

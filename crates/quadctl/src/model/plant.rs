@@ -263,7 +263,7 @@ impl Plant {
     /// time and state (`inputs(t_stage, state_stage)`, the stage attitude normalised). Used to
     /// apply a generalised torque continuously, τ_b = W(η)⁻ᵀ τ_η(t), when comparing with the
     /// design model; the simulator holds them constant ([`Plant::step`]).
-    #[inline(always)]
+    #[inline]
     pub fn step_with<F>(&self, state: &PlantState, t: f64, h: f64, inputs: F) -> PlantState
     where
         F: Fn(f64, &PlantState) -> (AppliedInput, Wrench),

@@ -163,7 +163,7 @@ mod tests {
         let s = configure(&base, &run);
         assert_eq!((s.plant.mass_scale, s.plant.inertia_scale), (1.3, 1.3));
         assert!(!s.controller.integral_action);
-        assert_eq!(s.controller.kind(), ControllerKind::MpcHinf);
+        assert_eq!(s.controller.kind(), Some(ControllerKind::MpcHinf));
         // Put the four keys back: the rest is the base, untouched.
         let mut back = s.clone();
         back.plant.mass_scale = base.plant.mass_scale;

@@ -225,7 +225,7 @@ fn execute(cli: Cli) -> Result<(), Failure> {
             println!(
                 "{file}: valid ({} s, controller {}, {} disturbance(s))",
                 s.duration_s,
-                s.controller.kind().name(),
+                s.controller.name(),
                 s.disturbance.len()
             );
             Ok(())

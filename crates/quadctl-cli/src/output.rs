@@ -3,9 +3,10 @@
 //! times, which it does not (`docs/simulation.md`).
 
 use anyhow::{Context, Result};
-use quadctl::control::esspc::QpStats;
-use quadctl::metrics::{ControlTime, Metrics, MetricsFile, TimingFile};
+use quadctl::metrics::{ControlTime, Metrics};
+use quadctl::output::{MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
+use quadctl::signals::Diagnostics;
 use quadctl::sim::{RunOutput, Termination};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -50,10 +51,10 @@ pub fn metrics_json(
     scenario: &Scenario,
     termination: &Termination,
     metrics: &Metrics,
-    qp: Option<&QpStats>,
+    controller: &Diagnostics,
 ) -> Result<String> {
     Ok(MetricsFile::new(scenario, termination, metrics)
-        .with_qp(qp)
+        .with_controller(controller)
         .to_json()?)
 }
 
@@ -86,7 +87,7 @@ pub fn write_run(
     };
     write(
         "metrics.json",
-        metrics_json(scenario, &run.termination, metrics, run.qp_stats.as_ref())?,
+        metrics_json(scenario, &run.termination, metrics, &run.controller)?,
     )?;
     write("timing.json", timing_json(scenario, run, times)?)?;
     write("scenario.toml", scenario_toml(scenario)?)?;

@@ -119,7 +119,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String], mc_runs: u64) -> Result<(), 
         .zip(scenarios)
         .map(|(g, scenario)| {
             let output = run::simulate(&scenario)?;
-            let metrics = metrics::compute_run(&output);
+            let metrics = metrics::score(&output);
             let control_time = metrics::control_time(&output.control_times);
             output::write_run(
                 &dir.join("runs").join(&g.name),

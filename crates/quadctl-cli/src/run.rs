@@ -28,12 +28,15 @@ pub fn simulate_thinned(s: &Scenario) -> Result<(RunOutput, Metrics), Failure> {
         code: 2,
         message: format!("{}: {e}", s.name),
     })?;
-    Ok(sim.run_logged(s.simulation.log_every))
+    Ok(metrics::run_scored(
+        &mut sim,
+        metrics::Keep::Logged(s.simulation.log_every),
+    ))
 }
 
 /// The default output folder of `run`.
 pub fn default_out(s: &Scenario) -> PathBuf {
-    Path::new("out").join(format!("{}-{}", s.name, s.controller.kind().name()))
+    Path::new("out").join(format!("{}-{}", s.name, s.controller.name()))
 }
 
 fn output_failure(e: anyhow::Error) -> Failure {
@@ -50,7 +53,7 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
     let times = metrics::control_time(&run.control_times);
     output::write_run(&dir, s, &run, &m, &times).map_err(output_failure)?;
     if plot {
-        let label = s.controller.kind().name();
+        let label = s.controller.name();
         let title = format!("{} ({label})", s.name);
         let views = [plot::RunView {
             label,
@@ -75,7 +78,7 @@ pub fn run_and_write(s: &Scenario, out: Option<PathBuf>, plot: bool) -> Result<(
     println!(
         "{} with {}: {}\n  ISE  x {}  y {}  z {}  φ {}  θ {}  ψ {}\n  IADU U1 {}  τφ {}  τθ {}  τψ {}\n  files in {}",
         s.name,
-        s.controller.kind().name(),
+        s.controller.name(),
         run.termination,
         n(ise.x),
         n(ise.y),

@@ -58,9 +58,10 @@ fn run_writes_trace_metrics_timing_and_scenario() {
         let (median, p99) = (t["median"].as_f64().unwrap(), t["p99"].as_f64().unwrap());
         assert!(median > 0.0 && p99 >= median, "{part}: {t}");
     }
-    // 2 s: 40 position updates (Δt = 0.05 s), every 8th of 2000 attitude updates.
-    assert_eq!(timing["timed_updates"]["position"], 40);
-    assert_eq!(timing["timed_updates"]["attitude"], 250);
+    // 2 s: every 8th of the 2000 updates timed (250), of which the 10 at multiples of 200
+    // updates also ran the position loop (every 50th update, Δt = 0.05 s).
+    assert_eq!(timing["timed_updates"]["position"], 10);
+    assert_eq!(timing["timed_updates"]["attitude"], 240);
 
     // scenario.toml repeats the run exactly.
     let again = temp_dir("again");

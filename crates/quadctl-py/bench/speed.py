@@ -5,6 +5,12 @@
         computes before it writes its files (build, run, metrics), timed in the same process
         and interleaved: CPU time and wall time, medians.
 
+    python crates/quadctl-py/bench/speed.py controller [REPEATS]
+        The cost of one call of a Python controller (docs/python.md §3): a 4 s circle (4000
+        updates) flown by a controller that returns a constant command, and by one that also
+        reads three arrays of the measurement and the reference, against the same run with
+        the Rust cascade; wall time per update, medians.
+
     python crates/quadctl-py/bench/speed.py ray [DRAWS]
         Campaign.run_ray on a local 2-CPU Ray against Campaign.run(jobs=2), runs/s, on a
         campaign of DRAWS (default 10000) draws of a 1 s circle with one controller.
@@ -40,6 +46,39 @@ def speed_run(repeats):
     print(f"  CLI's simulation (Rust):   cpu {1e3 * m(rust_cpu):7.2f} ms   wall {1e3 * m(rust_wall):7.2f} ms")
     print(f"  quadctl.run (with numpy):  cpu {1e3 * m(py_cpu):7.2f} ms   wall {1e3 * m(py_wall):7.2f} ms")
     print(f"  ratio: cpu {m(py_cpu) / m(rust_cpu):.3f}   wall {m(py_wall) / m(rust_wall):.3f}")
+
+
+class Constant:
+    """The least a controller can do: return a command built once."""
+
+    command = {"thrust": 0.74 * 9.81, "torque": (0.0, 0.0, 0.0)}
+
+    def update(self, t, m, r):
+        return self.command
+
+
+class Reads(Constant):
+    """Reads what a real law reads: three arrays."""
+
+    def update(self, t, m, r):
+        m.position, m.velocity, r.position
+        return self.command
+
+
+def speed_controller(repeats):
+    sc = quadctl.Scenario.load("circle").with_values({"duration_s": 4.0})
+    n = 4000
+    times = {"Rust cascade": [], "Python, constant": [], "Python, reads 3 arrays": []}
+    for _ in range(repeats):
+        for name, c in [("Rust cascade", None), ("Python, constant", Constant()),
+                        ("Python, reads 3 arrays", Reads())]:
+            t = time.perf_counter()
+            quadctl.run(sc, controller=c) if c else quadctl.run(sc)
+            times[name].append(time.perf_counter() - t)
+    m = statistics.median
+    print(f"4 s circle, {n} controller updates, {repeats} interleaved repeats, medians")
+    for name, ts in times.items():
+        print(f"  {name:24s} {1e3 * m(ts):7.2f} ms   {1e6 * m(ts) / n:6.2f} µs per update")
 
 
 CAMPAIGN = """
@@ -89,6 +128,8 @@ if __name__ == "__main__":
     what = sys.argv[1] if len(sys.argv) > 1 else "run"
     if what == "run":
         speed_run(int(sys.argv[2]) if len(sys.argv) > 2 else 21)
+    elif what == "controller":
+        speed_controller(int(sys.argv[2]) if len(sys.argv) > 2 else 11)
     elif what == "ray":
         speed_ray(int(sys.argv[2]) if len(sys.argv) > 2 else 10000)
     else:

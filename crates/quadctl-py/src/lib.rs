@@ -6,6 +6,7 @@
 //! crosses into Python ([`guard::catch`] turns it into `RuntimeError`).
 
 mod campaign;
+mod controller;
 mod error;
 mod guard;
 mod rows;
@@ -31,6 +32,8 @@ fn _quadctl(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<scenario::PyScenario>()?;
     m.add_class::<run::PyRun>()?;
+    m.add_class::<controller::PyMeasurement>()?;
+    m.add_class::<controller::PyReference>()?;
     m.add_class::<campaign::PyCampaign>()?;
     m.add_class::<campaign::PyCampaignResult>()?;
     m.add(

@@ -1,15 +1,17 @@
 //! `quadctl.run`: one scenario, run with the GIL released; its termination, metrics (the same
 //! as the CLI's `metrics.json`) and trace (numpy arrays by `trace.csv` column).
 
+use crate::controller::{is_controller, PyController};
 use crate::error::scenario_error;
 use crate::guard::catch;
 use crate::scenario::{assignment, PyScenario};
 use numpy::{PyArray1, PyArrayMethods};
-use pyo3::exceptions::{PyImportError, PyMemoryError, PyRuntimeError};
+use pyo3::exceptions::{PyImportError, PyMemoryError, PyRuntimeError, PyTypeError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 use quadctl::error::ConfigError;
-use quadctl::metrics::{self, Metrics, MetricsAccumulator, MetricsFile, TimingFile};
+use quadctl::metrics::{self, Metrics};
+use quadctl::output::{MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
 use quadctl::sim::{ColumnWriter, RunOutput, Simulation, Trace};
 use std::mem::MaybeUninit;
@@ -86,10 +88,12 @@ struct RunData {
     rows: usize,
 }
 
-/// What `quadctl run` computes before it writes its files
-/// ([`quadctl::sim::Simulation::run_logged`]).
+/// What `quadctl run` computes before it writes its files ([`metrics::run_scored`]).
 fn run_thinned(s: &Scenario) -> Result<(RunOutput, Metrics), ConfigError> {
-    Ok(s.build()?.run_logged(s.simulation.log_every))
+    Ok(metrics::run_scored(
+        &mut s.build()?,
+        metrics::Keep::Logged(s.simulation.log_every),
+    ))
 }
 
 /// Runs `sim` (built from `s`) with the metrics accumulated online and the rows `trace.csv`
@@ -102,15 +106,12 @@ fn simulate(
     rows: usize,
     table: &mut [MaybeUninit<f64>],
 ) -> Result<RunData, String> {
-    let h = sim.timing.plant_step();
-    let writer = ColumnWriter::new(sim.trace_columns(), s.simulation.log_every, rows, table)
+    let h = sim.timing().plant_step();
+    let mut writer = ColumnWriter::new(sim.trace_columns(), s.simulation.log_every, rows, table)
         .map_err(|e| e.to_string())?;
-    let mut sink = (
-        MetricsAccumulator::new(h).with_allocation(sim.allocation()),
-        writer,
-    );
-    let end = sim.run_with(&mut sink);
-    let (acc, writer) = sink;
+    let (end, m) = metrics::run_scored_into(&mut sim, &mut writer);
+    // The controller flown (a Python controller is not the scenario's kind).
+    let flown = sim.controller().name().to_string();
     let (written, _) = writer.finish();
     if written < rows {
         // `rows` ≥ 1 here (written < rows).
@@ -120,7 +121,6 @@ fn simulate(
             }
         }
     }
-    let m = acc.finish();
     let run = RunOutput::new(
         Trace {
             rows: Vec::new(),
@@ -130,10 +130,13 @@ fn simulate(
     );
     let times = metrics::control_time(&run.control_times);
     let json = |e: serde_json::Error| e.to_string();
-    let metrics_json = MetricsFile::new(s, &run.termination, &m)
-        .to_json()
-        .map_err(json)?;
-    let timing_json = TimingFile::new(s, &run, &times).to_json().map_err(json)?;
+    let mut metrics_file =
+        MetricsFile::new(s, &run.termination, &m).with_controller(&run.controller);
+    metrics_file.controller = &flown;
+    let metrics_json = metrics_file.to_json().map_err(json)?;
+    let mut timing_file = TimingFile::new(s, &run, &times);
+    timing_file.controller = &flown;
+    let timing_json = timing_file.to_json().map_err(json)?;
     Ok(RunData {
         metrics_json,
         timing_json,
@@ -141,19 +144,35 @@ fn simulate(
     })
 }
 
-/// Runs `scenario` (with `controller.kind` set to `controller` if given) with the GIL released.
-/// A run that diverges is a result (see `termination`), not an exception.
+/// Runs `scenario` with the GIL released: with `controller.kind` set to `controller` if it is a
+/// kind word, or flying `controller` itself if it is an object with `update(t, measurement,
+/// reference)` (a Python controller, [`PyController`]; the GIL is taken only around its calls).
+/// A run that diverges is a result (see `termination`), not an exception; so is an exception in
+/// a Python controller (`controller_error`, with its message).
 ///
 /// # Errors
-/// `ScenarioError` for an unknown controller; `RuntimeError` if Rust panicked (a bug).
+/// `ScenarioError` for an unknown controller kind or a Python controller the plant cannot take
+/// or whose period is off the grid; `RuntimeError` if Rust panicked (a bug).
 #[pyfunction]
 #[pyo3(signature = (scenario, controller = None))]
 pub fn run(
     py: Python<'_>,
     scenario: &Bound<'_, PyScenario>,
-    controller: Option<&str>,
+    controller: Option<&Bound<'_, PyAny>>,
 ) -> PyResult<PyRun> {
-    let scenario: Bound<'_, PyScenario> = match controller {
+    let flown = match controller {
+        Some(c) if is_controller(c) => Some(c),
+        _ => None,
+    };
+    let word = match controller {
+        Some(c) if flown.is_none() => Some(c.extract::<String>().map_err(|_| {
+            PyTypeError::new_err(
+                "controller must be a kind word (str) or an object with update(t, measurement, reference)",
+            )
+        })?),
+        _ => None,
+    };
+    let scenario: Bound<'_, PyScenario> = match word.as_deref() {
         Some(c) => {
             let key = "controller.kind";
             let set = assignment(py, key, &toml::Value::String(c.to_string()))?;
@@ -169,10 +188,16 @@ pub fn run(
     let s = scenario.get().scenario.clone();
     let config_error =
         |e: ConfigError| scenario_error(py, e.to_string(), Some(e.key.clone()), e.rule.to_string());
-    let sim = s.build().map_err(config_error)?;
+    let mut sim = s.build().map_err(config_error)?;
+    if let Some(object) = flown {
+        let controller = PyController::new(object, s.timing.attitude_step_s)?;
+        sim = sim
+            .with_controller(Box::new(controller))
+            .map_err(config_error)?;
+    }
     let trace_columns = sim.trace_columns();
     let names: Vec<&'static str> = trace_columns.names().collect();
-    let capacity = ColumnWriter::rows_for(sim.timing.steps, s.simulation.log_every);
+    let capacity = ColumnWriter::rows_for(sim.timing().steps, s.simulation.log_every);
 
     // The trace: one (columns, rows) table in a Rust vector, written row block by row block
     // while the run goes, with the GIL released, then handed to numpy without a copy; each

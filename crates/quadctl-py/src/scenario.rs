@@ -142,8 +142,8 @@ impl PyScenario {
 
     /// The controller the scenario runs (`controller.kind`: `"mpc-hinf"` or `"backstepping"`).
     #[getter]
-    fn controller(&self) -> &'static str {
-        self.scenario.controller.kind().name()
+    fn controller(&self) -> &str {
+        self.scenario.controller.name()
     }
 
     /// The overrides applied so far, as `(key, TOML value text)` pairs in order.

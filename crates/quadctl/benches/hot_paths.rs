@@ -18,7 +18,7 @@ use quadctl::control::{
     HinfAttitude, HinfTuning, PositionController,
 };
 use quadctl::model::{
-    AppliedInput, Plant, PlantParams, PlantState, Saturation, VehicleParams, Wrench,
+    AppliedInput, PlantParams, PlantState, RigidBody, Saturation, VehicleParams, Wrench,
 };
 
 #[path = "../tests/common/mod.rs"]
@@ -97,7 +97,7 @@ fn hinf_update(b: Bencher) {
 #[divan::bench]
 fn plant_rk4_step(b: Bencher) {
     let params = PlantParams::new(&VehicleParams::paper(), 1.0, 1.0, [2e-4, 4e-4, 3e-4]).unwrap();
-    let plant = Plant::new(params);
+    let plant = RigidBody::new(params);
     let state = PlantState::from_euler(
         Vector3::new(0.0, 0.5, 0.5),
         Vector3::new(0.1, 0.0, 0.2),
@@ -121,6 +121,6 @@ fn plant_rk4_step(b: Bencher) {
 #[divan::bench(args = [false, true], sample_count = 20)]
 fn circle_run(b: Bencher, measure_control_time: bool) {
     let mut sim = common::builtin("circle").build().unwrap();
-    sim.measure_control_time = measure_control_time;
+    sim.set_measure_control_time(measure_control_time);
     b.bench_local(|| black_box(sim.run()));
 }

@@ -21,10 +21,10 @@ use quadctl::control::{
     AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionCommand, PositionController,
 };
 use quadctl::error::ControlError;
-use quadctl::model::Measurement;
-use quadctl::path::PathSample;
 use quadctl::qp::{ActiveSetSolver, ClarabelSolver, QpProblem, QpSolver};
 use quadctl::scenario::ControlLaw;
+use quadctl::signals::Measurement;
+use quadctl::signals::Reference;
 use std::sync::{Arc, Mutex, OnceLock};
 
 #[path = "../tests/common/mod.rs"]
@@ -49,7 +49,7 @@ impl PositionController for Recorder {
         self.warm = [Vec::new(), Vec::new()];
     }
 
-    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+    fn update(&mut self, m: &Measurement, r: &Reference) -> Result<PositionCommand, ControlError> {
         let c = self.esspc.update(m, r)?;
         let snaps = self.esspc.qp_snapshots().expect("qp");
         let mut out = self.out.lock().unwrap();
@@ -92,13 +92,23 @@ fn samples() -> &'static [Recorded; 2] {
         )
         .unwrap();
         let filter = AttitudeFilter::new(c.filter.kind(), h_att).unwrap();
-        let mut sim = s.build().unwrap();
+        let sim = s.build().unwrap();
         let recorder = Recorder {
             esspc,
             warm: [Vec::new(), Vec::new()],
             out: Arc::clone(&out),
         };
-        sim.controller = Box::new(Cascade::new(Box::new(recorder), filter, Box::new(attitude)));
+        let position_every = (s.timing.position_step_s / h_att).round() as u64;
+        let mut sim = sim
+            .with_controller(Box::new(Cascade::new(
+                "recorder",
+                Box::new(recorder),
+                filter,
+                Box::new(attitude),
+                h_att,
+                position_every,
+            )))
+            .unwrap();
         sim.run();
         let all = std::mem::take(&mut *out.lock().unwrap());
         all.map(|loop_samples| {

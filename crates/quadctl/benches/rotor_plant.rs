@@ -14,7 +14,9 @@ use nalgebra::{Vector3, Vector4};
 use quadctl::model::allocation::{AllocationMode, Allocator};
 use quadctl::model::presets::VehiclePreset;
 use quadctl::model::rotors::{RotorPlant, RotorState};
-use quadctl::model::{AppliedInput, Plant, PlantParams, PlantState, Profile, Saturation, Wrench};
+use quadctl::model::{
+    AppliedInput, PlantParams, PlantState, Profile, RigidBody, Saturation, Wrench,
+};
 use quadctl::wind::{DrydenParams, WindAxis, WindField, WindGust, WindSpec};
 
 fn main() {
@@ -42,7 +44,7 @@ fn state() -> PlantState {
 
 #[divan::bench]
 fn ideal_plant_step(b: Bencher) {
-    let plant = Plant::new(body());
+    let plant = RigidBody::new(body());
     let input = AppliedInput {
         thrust: 7.5,
         torque_body: Vector3::new(0.01, -0.02, 0.005),

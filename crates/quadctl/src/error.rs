@@ -148,6 +148,15 @@ pub enum ControlError {
         /// The matrix that could not be factorised, e.g. `QP Hessian`.
         what: &'static str,
     },
+    /// A controller written outside the library (a Python object) failed: it raised, or it
+    /// returned something that is not a command.
+    #[error("{controller}: {message}")]
+    External {
+        /// The controller's name, e.g. `python`.
+        controller: String,
+        /// What it reported, e.g. the Python exception and its message.
+        message: String,
+    },
 }
 
 /// Small validators shared by every constructor that takes configuration; each returns the value

@@ -49,7 +49,7 @@
 //!
 //! ```
 //! # #[cfg(feature = "toml")] {
-//! use quadctl::path::{CircleConfig, PathConfig};
+//! use quadctl::scenario::{CircleConfig, PathConfig};
 //! use quadctl::scenario::load::{parse, Source};
 //! use quadctl::sim::Termination;
 //!
@@ -85,9 +85,14 @@ pub mod grid;
 pub mod integrate;
 pub mod metrics;
 pub mod model;
+#[cfg(feature = "serde")]
+pub mod output;
 pub mod path;
+pub mod plant;
 pub mod qp;
 pub mod scenario;
+pub mod sensors;
+pub mod signals;
 pub mod sim;
 pub mod wind;
 

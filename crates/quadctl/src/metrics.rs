@@ -16,16 +16,15 @@
 //! | saturation fractions | plant steps with an actuator clamp; position updates with the thrust / tilt limit |
 //!
 //! [`control_time`] gives the median and 99th percentile of one position / attitude update [µs];
-//! [`file`] (feature `serde`) writes `metrics.json` and `timing.json`.
+//! [`run`] is the one way to run a simulation and score it; [`crate::output`] (feature `serde`)
+//! writes `metrics.json` and `timing.json`.
 
-#[cfg(feature = "serde")]
-pub mod file;
+pub mod run;
 
-#[cfg(feature = "serde")]
-pub use file::{MetricsFile, TerminationRecord, TimingFile};
+pub use run::{run_scored, run_scored_into, score, Keep};
 
-use crate::model::allocation::AllocationMode;
-use crate::sim::{ControlTimes, RowSink, RunOutput, Trace, TraceRow};
+use crate::plant::PlantDiagnostics;
+use crate::sim::{ControlTimes, RowSink, Trace, TraceRow};
 
 pub use crate::analysis::usable_rows;
 
@@ -132,20 +131,29 @@ pub struct Metrics {
     pub thrust_limit_fraction: f64,
     /// Fraction of position updates with ū scaled to the tilt limit.
     pub tilt_limit_fraction: f64,
-    /// Rotor plant only (docs/vehicle.md §7): fraction of attitude updates whose allocation
-    /// clipped some rotor thrust (S27), counted over the plant steps that hold them.
+    /// Rotor plant only (docs/vehicle.md §7): fraction of plant steps whose allocation clipped
+    /// some rotor thrust (S27), from the plant's own statistics ([`PlantDiagnostics`]).
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub rotor_saturation_fraction: Option<f64>,
-    /// Rotor plant with `prioritized` allocation only: fraction of attitude updates that gave
-    /// up yaw torque, counted the same way.
+    /// Rotor plant with `prioritized` allocation only: fraction of plant steps that gave up yaw
+    /// torque, counted the same way.
     #[cfg_attr(
         feature = "serde",
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub allocation_yaw_dropped_fraction: Option<f64>,
+}
+
+impl Metrics {
+    /// The indexes a plant reports about itself ([`crate::plant::Plant::diagnostics`]).
+    pub fn with_plant(mut self, plant: &PlantDiagnostics) -> Self {
+        self.rotor_saturation_fraction = plant.rotor_saturation_fraction;
+        self.allocation_yaw_dropped_fraction = plant.allocation_yaw_dropped_fraction;
+        self
+    }
 }
 
 fn errors(row: &TraceRow) -> [f64; 6] {
@@ -189,19 +197,9 @@ pub fn control_time(times: &ControlTimes) -> ControlTime {
     }
 }
 
-/// [`compute`] for a run, with the rotor plant's indexes (docs/vehicle.md §7) when it flew on
-/// rotors: `rotor_saturation_fraction`, and `allocation_yaw_dropped_fraction` with `prioritized`
-/// allocation.
-pub fn compute_run(run: &RunOutput) -> Metrics {
-    let mut acc = MetricsAccumulator::new(run.trace.plant_step).with_allocation(run.allocation);
-    for row in &run.trace.rows {
-        acc.push(row);
-    }
-    acc.finish()
-}
-
-/// Computes every index of `docs/metrics.md` from `trace`: a function of the trace alone, so
-/// the same run gives bit-identical metrics. It feeds the rows, in order, to a
+/// Computes the indexes of `docs/metrics.md` that the rows hold from `trace` (not the plant's
+/// own, which [`score`] adds from the run): a function of the trace alone, so the same run
+/// gives bit-identical metrics. It feeds the rows, in order, to a
 /// [`MetricsAccumulator`]: one definition for a whole trace and for a run that keeps none.
 pub fn compute(trace: &Trace) -> Metrics {
     let mut acc = MetricsAccumulator::new(trace.plant_step);
@@ -276,8 +274,6 @@ struct Previous {
     e: [f64; 6],
     u: [f64; 4],
     actuator_saturated: bool,
-    rotor_saturated: bool,
-    yaw_dropped: bool,
 }
 
 /// The metrics of a run accumulated row by row (`docs/metrics.md`), so that a run need not keep
@@ -299,11 +295,6 @@ pub struct MetricsAccumulator {
     position_updates: u64,
     thrust_limited: u64,
     tilt_limited: u64,
-    /// The rotor plant's allocation mode (`None` on the ideal plant): the rotor indexes are
-    /// accumulated only then.
-    allocation: Option<AllocationMode>,
-    rotor_saturated_rows: u64,
-    yaw_dropped_rows: u64,
 }
 
 impl MetricsAccumulator {
@@ -328,18 +319,7 @@ impl MetricsAccumulator {
             position_updates: 0,
             thrust_limited: 0,
             tilt_limited: 0,
-            allocation: None,
-            rotor_saturated_rows: 0,
-            yaw_dropped_rows: 0,
         }
-    }
-
-    /// The same accumulator for a run on the rotor plant with this allocation (`None`: the
-    /// ideal plant, no rotor indexes), as [`RunOutput::allocation`] and
-    /// `Simulation::allocation` report it.
-    pub fn with_allocation(mut self, allocation: Option<AllocationMode>) -> Self {
-        self.allocation = allocation;
-        self
     }
 
     /// Adds the next row of the run.
@@ -372,15 +352,11 @@ impl MetricsAccumulator {
         self.position_updates += u64::from(row.position_update);
         self.thrust_limited += u64::from(row.thrust_limited);
         self.tilt_limited += u64::from(row.tilt_limited);
-        self.rotor_saturated_rows += u64::from(row.rotors.saturated);
-        self.yaw_dropped_rows += u64::from(row.rotors.yaw_dropped);
         self.last = Some(Previous {
             t: row.t,
             e,
             u,
             actuator_saturated: row.actuator_saturated,
-            rotor_saturated: row.rotors.saturated,
-            yaw_dropped: row.rotors.yaw_dropped,
         });
     }
 
@@ -410,7 +386,6 @@ impl MetricsAccumulator {
         };
         // Plant steps are the rows followed by an integration step: every row used if the rows
         // were cut at a non-finite row (all of them were integrated), else all but the last.
-        // The rotor indexes are counted over the same plant steps (docs/vehicle.md §7).
         let integrated = |count: u64, last_flag: bool| {
             if self.cut {
                 count
@@ -429,14 +404,6 @@ impl MetricsAccumulator {
         if steps > 0 {
             m.actuator_saturation_fraction =
                 share(integrated(self.saturated_rows, last.actuator_saturated));
-        }
-        if let Some(mode) = self.allocation {
-            m.rotor_saturation_fraction = Some(share(integrated(
-                self.rotor_saturated_rows,
-                last.rotor_saturated,
-            )));
-            m.allocation_yaw_dropped_fraction = (mode == AllocationMode::Prioritized)
-                .then(|| share(integrated(self.yaw_dropped_rows, last.yaw_dropped)));
         }
         if self.position_updates > 0 {
             m.thrust_limit_fraction = self.thrust_limited as f64 / self.position_updates as f64;

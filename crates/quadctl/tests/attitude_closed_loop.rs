@@ -10,12 +10,12 @@ use quadctl::control::{
     PositionController,
 };
 use quadctl::model::{
-    ActuatorLimits, Channel, Disturbance, Disturbances, Measurement, Plant, PlantModel,
-    PlantParams, PlantState, Profile, VehicleParams,
+    ActuatorLimits, Channel, Disturbance, Disturbances, PlantParams, Profile, VehicleParams,
 };
-use quadctl::path::{Path, PathSample};
+use quadctl::path::Path;
+use quadctl::plant::IdealPlant;
+use quadctl::signals::{Measurement, Reference};
 use quadctl::sim::{RunOutput, Simulation, Timing, ValidityLimits};
-use quadctl::wind::WindField;
 use quadctl::ControlError;
 
 /// The position loop replaced by a constant command (a test double).
@@ -23,7 +23,7 @@ struct FixedCommand(PositionCommand);
 
 impl PositionController for FixedCommand {
     fn reset(&mut self) {}
-    fn update(&mut self, _: &Measurement, _: &PathSample) -> Result<PositionCommand, ControlError> {
+    fn update(&mut self, _: &Measurement, _: &Reference) -> Result<PositionCommand, ControlError> {
         Ok(self.0)
     }
 }
@@ -32,12 +32,11 @@ impl PositionController for FixedCommand {
 struct Stay;
 
 impl Path for Stay {
-    fn sample(&self, _: f64) -> PathSample {
-        PathSample {
-            position: Vector3::zeros(),
+    fn sample(&self, _: f64) -> Reference {
+        Reference {
             velocity: Vector3::zeros(),
             acceleration: Vector3::zeros(),
-            yaw: 0.0,
+            ..Reference::hold(Vector3::zeros(), 0.0)
         }
     }
 }
@@ -88,33 +87,28 @@ fn fly(case: Case) -> RunOutput {
             .into_iter()
             .collect(),
     );
-    let mut sim = Simulation {
-        timing: Timing::new(h, h, 0.05, case.duration).unwrap(),
-        plant: PlantModel::Ideal {
-            plant: Plant::new(plant),
-            actuator: ActuatorLimits::default(),
-        },
-        wind: WindField::calm(),
-        disturbances,
-        path: Box::new(Stay),
-        controller: Box::new(Cascade::new(
-            Box::new(FixedCommand(command)),
-            AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, h).unwrap(),
-            Box::new(attitude),
-        )),
-        initial: PlantState::from_euler(
-            Vector3::zeros(),
-            Vector3::zeros(),
-            Vector3::zeros(),
-            Vector3::zeros(),
-        )
-        .into(),
-        limits: ValidityLimits {
-            max_position_error: 1e6,
-            ..ValidityLimits::default()
-        },
-        measure_control_time: false,
-    };
+    let controller = Cascade::new(
+        "fixed-hinf",
+        Box::new(FixedCommand(command)),
+        AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, h).unwrap(),
+        Box::new(attitude),
+        h,
+        50,
+    );
+    let mut sim = Simulation::builder(
+        Timing::new(h, h, 0.05, case.duration).unwrap(),
+        Box::new(IdealPlant::new(plant, ActuatorLimits::default())),
+        Box::new(controller),
+        Box::new(Stay),
+    )
+    .disturbances(disturbances)
+    .limits(ValidityLimits {
+        max_position_error: 1e6,
+        ..ValidityLimits::default()
+    })
+    .measure_control_time(false)
+    .build()
+    .unwrap();
     let out = sim.run();
     assert!(out.termination.is_completed(), "{}", out.termination);
     out

@@ -12,8 +12,9 @@ use quadctl::control::{
     AttitudeController, AttitudeInput, AttitudeReference, CommandLimits, Esspc, EsspcTuning,
     HinfAttitude, HinfGains, HinfTuning, PositionController,
 };
-use quadctl::model::{EulerTrig, Measurement, VehicleParams};
-use quadctl::path::PathSample;
+use quadctl::model::{EulerTrig, VehicleParams};
+use quadctl::signals::Measurement;
+use quadctl::signals::Reference;
 
 #[test]
 fn attitude_law_matches_reference_vectors() {
@@ -123,18 +124,17 @@ fn close(a: f64, b: f64) -> bool {
 fn backstepping_position_feedback_equals_the_e_sspc_at_hover_term_by_term() {
     let v = VehicleParams::paper();
     let limits = CommandLimits::default();
-    let hover = PathSample {
-        position: Vector3::new(0.0, 0.0, 1.0),
+    let hover = Reference {
         velocity: Vector3::zeros(),
         acceleration: Vector3::zeros(),
-        yaw: 0.0,
+        ..Reference::hold(Vector3::new(0.0, 0.0, 1.0), 0.0)
     };
-    let level = Measurement {
-        position: hover.position,
-        velocity: Vector3::zeros(),
-        eta: Vector3::zeros(),
-        eta_dot: Vector3::zeros(),
-    };
+    let level = Measurement::from_euler(
+        hover.position,
+        Vector3::zeros(),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
     let d = 1e-4;
     // Each term of the feedback alone: a position error, a velocity error, an integral, on each
     // axis. E-SSPC errors are actual − reference, σ = ∫(actual − reference); backstepping's

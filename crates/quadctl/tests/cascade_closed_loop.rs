@@ -7,8 +7,8 @@
 mod common;
 
 use quadctl::analysis::{self, Signal, SteadyError, Window, LOST_POSITION_M};
-use quadctl::path::{CircleConfig, PathConfig};
 use quadctl::scenario::ControllerKind;
+use quadctl::scenario::{CircleConfig, PathConfig};
 use quadctl::sim::RunOutput;
 
 fn circle(scale: f64, integral: bool, kind: ControllerKind) -> RunOutput {

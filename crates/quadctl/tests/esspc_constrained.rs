@@ -6,18 +6,18 @@
 
 mod common;
 
-use quadctl::control::esspc::{ConstraintSettings, Constraints, QpSolverKind};
+use quadctl::control::esspc::{ConstraintSettings, Constraints, QpSolverKind, QpStats};
 use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeFilter, Cascade, CommandLimits, Esspc, HinfAttitude, PositionCommand,
     PositionController,
 };
 use quadctl::error::ControlError;
-use quadctl::model::Measurement;
-use quadctl::path::PathSample;
 use quadctl::qp::kkt::residuals;
 use quadctl::qp::{ActiveSetSolver, QpSolver};
 use quadctl::scenario::Scenario;
+use quadctl::signals::Measurement;
+use quadctl::signals::Reference;
 use quadctl::sim::{Simulation, Termination};
 use std::sync::{Arc, Mutex};
 
@@ -56,7 +56,7 @@ impl PositionController for Pair {
         self.twin.reset();
     }
 
-    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+    fn update(&mut self, m: &Measurement, r: &Reference) -> Result<PositionCommand, ControlError> {
         let a = self.flown.update(m, r)?;
         let b = self.twin.update(m, r)?;
         let mut log = self.log.lock().unwrap();
@@ -110,7 +110,7 @@ fn esspc(s: &Scenario, constraints: Option<&ConstraintSettings>) -> Esspc {
 
 /// The scenario's simulation with `flown` and `twin` as the position controller pair.
 fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
-    let mut sim: Simulation = s.build().unwrap();
+    let sim: Simulation = s.build().unwrap();
     let log = Arc::new(Mutex::new(Log::default()));
     let vehicle = s.vehicle.params().unwrap();
     let h_att = s.timing.attitude_step_s;
@@ -129,8 +129,18 @@ fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
         limits: c.limits().unwrap(),
         log: Arc::clone(&log),
     };
-    sim.controller = Box::new(Cascade::new(Box::new(pair), filter, Box::new(attitude)));
-    sim.measure_control_time = false;
+    let position_every = (s.timing.position_step_s / h_att).round() as u64;
+    let mut sim = sim
+        .with_controller(Box::new(Cascade::new(
+            "pair",
+            Box::new(pair),
+            filter,
+            Box::new(attitude),
+            h_att,
+            position_every,
+        )))
+        .unwrap();
+    sim.set_measure_control_time(false);
     let out = sim.run();
     assert_eq!(out.termination, Termination::Completed);
     let log = std::mem::take(&mut *log.lock().unwrap());
@@ -377,7 +387,10 @@ fn the_scenario_keys_build_the_qp_and_its_statistics_reach_the_run_output() {
     let mut s = common::builtin("saturation");
     s.duration_s = 4.0;
     let out = s.build().unwrap().run();
-    assert!(out.qp_stats.is_none(), "constraints = none solves no QP");
+    assert!(
+        out.controller.get::<QpStats>().is_none(),
+        "constraints = none solves no QP"
+    );
     let quadctl::scenario::ControlLaw::MpcHinf { esspc, .. } = &mut s.controller.law else {
         panic!("saturation flies the E-SSPC");
     };
@@ -385,8 +398,9 @@ fn the_scenario_keys_build_the_qp_and_its_statistics_reach_the_run_output() {
     esspc.tilt_faces = 12;
     let out = s.build().unwrap().run();
     assert_eq!(out.termination, Termination::Completed);
-    let stats = out
-        .qp_stats
+    let stats = *out
+        .controller
+        .get::<QpStats>()
         .expect("the cascade passes the E-SSPC's statistics on");
     // One QP per loop and outer sample: samples 0 … 79 of 4 s at 50 ms.
     let samples = (s.duration_s / s.timing.position_step_s).round() as u64;

@@ -15,7 +15,7 @@ use quadctl::control::{
     EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionController,
 };
 use quadctl::model::{
-    ActuatorLimits, EulerTrig, Plant, PlantParams, PlantState, VehicleParams, Wrench,
+    ActuatorLimits, EulerTrig, PlantParams, PlantState, RigidBody, VehicleParams, Wrench,
 };
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -117,7 +117,7 @@ fn controller_steps_allocate_nothing() {
     let mut bs_att =
         BacksteppingAttitude::new(&v, &gains, 0.001, IntegralAction::OnWithAntiWindup).unwrap();
     let mut filter = AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap();
-    let plant = Plant::new(PlantParams::new(&v, 1.0, 1.0, [2e-4, 4e-4, 3e-4]).unwrap());
+    let plant = RigidBody::new(PlantParams::new(&v, 1.0, 1.0, [2e-4, 4e-4, 3e-4]).unwrap());
     let state = PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot);
     let actuator = ActuatorLimits::default();
 
@@ -178,16 +178,18 @@ fn rotor_plant_allocation_and_wind_steps_allocate_nothing() {
     use quadctl::model::allocation::{AllocationMode, Allocator};
     use quadctl::model::presets::VehiclePreset;
     use quadctl::model::rotors::RotorPlant;
-    use quadctl::model::{PlantModel, RotorVehicle};
+    use quadctl::plant::{Environment, Plant, RotorVehicle};
+    use quadctl::signals::Actuation;
     use quadctl::wind::{DrydenParams, WindField, WindSpec};
 
     let preset = VehiclePreset::Hummingbird;
     let rotors = preset.rotors();
     let body = PlantParams::nominal(&preset.vehicle()).unwrap();
-    let model = PlantModel::Rotors(RotorVehicle {
-        plant: RotorPlant::new(body, &rotors, 0.9, true).unwrap(),
-        allocator: Allocator::from_rotors(&rotors, AllocationMode::Prioritized).unwrap(),
-    });
+    let mut model = RotorVehicle::new(
+        RotorPlant::new(body, &rotors, 0.9, true).unwrap(),
+        Allocator::from_rotors(&rotors, AllocationMode::Prioritized).unwrap(),
+        preset.vehicle().hover_thrust(),
+    );
     let spec = WindSpec {
         mean: Vector3::new(2.0, 0.0, 0.0),
         gusts: Vec::new(),
@@ -195,21 +197,29 @@ fn rotor_plant_allocation_and_wind_steps_allocate_nothing() {
     };
     let mut wind = WindField::new(&spec, 1e-3).unwrap();
     let m = common::measurement();
-    let trig = EulerTrig::new(&m.eta);
-    let mut state = model.initial_state(
-        PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), m.eta, m.eta_dot),
-        preset.vehicle().hover_thrust(),
-    );
+    model.reset(&PlantState::from_euler(
+        Vector3::zeros(),
+        Vector3::zeros(),
+        m.eta,
+        m.eta_dot,
+    ));
     let (n, _) = allocations(|| {
         for k in 0..100u64 {
             // An infeasible yaw request every other step exercises the prioritized branch.
             let yaw = if k % 2 == 0 { 0.01 } else { 1.0 };
-            let act = model.actuate(&trig, 5.0, &Vector3::new(0.01, 0.0, yaw));
-            let w = wind.sample(k, k as f64 * 1e-3);
-            state = model.step(&state, &act, &w, &Wrench::default(), 1e-3);
+            let _ = model.command(&Actuation::Wrench {
+                thrust: 5.0,
+                torque: Vector3::new(0.01, 0.0, yaw),
+            });
+            let environment = Environment {
+                wind: wind.sample(k, k as f64 * 1e-3),
+                disturbance: Wrench::default(),
+            };
+            model.step(&environment, 1e-3);
         }
         wind.reset();
     });
+    let state = *model.state();
     assert!(state.is_finite());
     assert_eq!(n, 0, "{n} allocations in 100 rotor-plant steps");
 }

@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
 use quadctl::integrate::rk4_step;
 use quadctl::model::design::{body_from_generalized_torque, translational_acceleration};
 use quadctl::model::{
-    AppliedInput, EulerTrig, Plant, PlantParams, PlantState, RotationalModel, Saturation,
+    AppliedInput, EulerTrig, PlantParams, PlantState, RigidBody, RotationalModel, Saturation,
     VehicleParams, Wrench,
 };
 
@@ -21,7 +21,7 @@ fn torque_history(t: f64) -> Vector3<f64> {
 }
 
 fn plant_vs_design_model(inertia: Matrix3<f64>) -> f64 {
-    let plant = Plant::new(PlantParams::from_inertia(0.74, 9.81, inertia).unwrap());
+    let plant = RigidBody::new(PlantParams::from_inertia(0.74, 9.81, inertia).unwrap());
     let design = RotationalModel::new(inertia);
     let eta0 = Vector3::new(0.1, -0.2, 0.5);
     let eta_dot0 = Vector3::new(0.3, 0.1, -0.2);
@@ -81,7 +81,7 @@ fn plant_and_design_model_agree_for_full_inertia() {
 #[test]
 fn hover_is_an_equilibrium_of_the_uncertain_plant() {
     let params = PlantParams::new(&VehicleParams::paper(), 1.3, 0.7, [2e-4, 4e-4, 3e-4]).unwrap();
-    let plant = Plant::new(params);
+    let plant = RigidBody::new(params);
     let start = PlantState::from_euler(
         Vector3::new(0.0, 0.5, 0.5),
         Vector3::zeros(),
@@ -112,7 +112,7 @@ fn torque_free_spin_conserves_momentum_energy_and_unit_quaternion() {
     let j = Matrix3::new(
         0.004, -2.0e-4, -4.0e-4, -2.0e-4, 0.005, -3.0e-4, -4.0e-4, -3.0e-4, 0.0084,
     );
-    let plant = Plant::new(PlantParams::from_inertia(0.74, 9.81, j).unwrap());
+    let plant = RigidBody::new(PlantParams::from_inertia(0.74, 9.81, j).unwrap());
     let mut s = PlantState::from_euler(
         Vector3::zeros(),
         Vector3::zeros(),
@@ -139,7 +139,7 @@ fn torque_free_spin_conserves_momentum_energy_and_unit_quaternion() {
 
 #[test]
 fn free_fall_and_constant_force_follow_closed_forms() {
-    let plant = Plant::new(PlantParams::nominal(&VehicleParams::paper()).unwrap());
+    let plant = RigidBody::new(PlantParams::nominal(&VehicleParams::paper()).unwrap());
     let mut s = PlantState::from_euler(
         Vector3::new(0.0, 0.0, 10.0),
         Vector3::zeros(),
@@ -170,7 +170,7 @@ fn plant_rejects_an_inertia_that_is_not_positive_definite() {
 fn design_translational_dynamics_equal_the_plants_acceleration() {
     // (S3) against the quaternion plant (S7): one very short step from rest gives v̇.
     let vehicle = VehicleParams::paper();
-    let plant = Plant::new(PlantParams::nominal(&vehicle).unwrap());
+    let plant = RigidBody::new(PlantParams::nominal(&vehicle).unwrap());
     for eta in [
         Vector3::new(0.3, -0.2, 1.0),
         Vector3::new(-0.5, 0.4, -2.5),

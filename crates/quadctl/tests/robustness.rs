@@ -13,12 +13,13 @@ use quadctl::control::backstepping::{
 use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, Cascade, CommandLimits,
-    Esspc, EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionCommand, PositionController,
+    ControlRecord, Esspc, EsspcTuning, FilterKind, HinfAttitude, HinfTuning, PositionCommand,
+    PositionController,
 };
 use quadctl::metrics;
-use quadctl::model::{Channel, Measurement, VehicleParams};
-use quadctl::path::PathSample;
+use quadctl::model::{Channel, VehicleParams};
 use quadctl::scenario::{ControllerKind, DisturbanceConfig, Scenario};
+use quadctl::signals::{Actuation, Measurement, Reference};
 use quadctl::sim::{DivergenceReason, RunOutput, Termination};
 use quadctl::ControlError;
 
@@ -100,58 +101,71 @@ fn an_overflowing_disturbance_ends_the_run_non_finite() {
 }
 
 /// A whole controller (not a cascade) that holds a level hover command and fails with a typed
-/// error at its 3rd position update: it plugs into the simulator through the trait alone.
+/// error at its 3rd update (every 50 ms): it plugs into the simulator through the trait alone.
 #[derive(Debug)]
 struct FailingController {
     updates: u32,
     hover_thrust: f64,
+    record: ControlRecord,
 }
 
 impl quadctl::control::Controller for FailingController {
-    fn reset(&mut self, _eta: &Vector3<f64>) {
-        self.updates = 0;
+    fn name(&self) -> &str {
+        "failing"
     }
-    fn position_update(
+    fn period(&self) -> f64 {
+        0.05
+    }
+    fn reset(&mut self, m: &Measurement) {
+        self.updates = 0;
+        self.record = ControlRecord::at_rest(m.eta);
+    }
+    fn update(
         &mut self,
-        _m: &Measurement,
-        r: &PathSample,
-    ) -> Result<PositionCommand, ControlError> {
+        _t: f64,
+        m: &Measurement,
+        r: &Reference,
+    ) -> Result<Actuation, ControlError> {
         self.updates += 1;
         if self.updates >= 3 {
+            self.record.thrust_cmd = f64::NAN;
             return Err(ControlError::NotPositiveDefinite {
                 controller: "test double",
                 what: "H",
             });
         }
-        Ok(PositionCommand {
-            thrust: self.hover_thrust,
-            attitude: Vector3::new(0.0, 0.0, r.yaw),
+        // A plain PD on the Euler angles: enough to keep the vehicle up for 0.1 s.
+        let eta_c = Vector3::new(0.0, 0.0, r.yaw);
+        let tau = (eta_c - m.eta) * 0.05 - m.eta_dot * 0.01;
+        self.record = ControlRecord {
+            attitude_ref: eta_c,
+            attitude_cmd: eta_c,
+            thrust_cmd: self.hover_thrust,
+            torque_cmd: tau,
+            outer_update: true,
             thrust_limited: false,
             tilt_limited: false,
+        };
+        Ok(Actuation::Wrench {
+            thrust: self.hover_thrust,
+            torque: tau,
         })
     }
-    fn attitude_update(
-        &mut self,
-        m: &Measurement,
-        eta_c: &Vector3<f64>,
-        _saturated: [bool; 3],
-    ) -> (AttitudeReference, Result<Vector3<f64>, ControlError>) {
-        // A plain PD on the Euler angles: enough to keep the vehicle up for 0.1 s.
-        let tau = (eta_c - m.eta) * 0.05 - m.eta_dot * 0.01;
-        (AttitudeReference::constant(*eta_c), Ok(tau))
-    }
-    fn attitude_reference(&self) -> AttitudeReference {
-        AttitudeReference::constant(Vector3::zeros())
+    fn record(&self) -> ControlRecord {
+        self.record
     }
 }
 
 #[test]
 fn a_controller_error_ends_the_run_controller_error_with_its_typed_cause() {
-    let mut sim = builtin("circle").build().unwrap();
-    sim.controller = Box::new(FailingController {
-        updates: 0,
-        hover_thrust: VehicleParams::paper().hover_thrust(),
-    });
+    let sim = builtin("circle").build().unwrap();
+    let mut sim = sim
+        .with_controller(Box::new(FailingController {
+            updates: 0,
+            hover_thrust: VehicleParams::paper().hover_thrust(),
+            record: ControlRecord::at_rest(Vector3::zeros()),
+        }))
+        .unwrap();
     let out = sim.run();
     match &out.termination {
         Termination::ControllerError { t, cause } => {
@@ -182,7 +196,7 @@ struct BrokenAfter(u32);
 
 impl PositionController for BrokenAfter {
     fn reset(&mut self) {}
-    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+    fn update(&mut self, m: &Measurement, r: &Reference) -> Result<PositionCommand, ControlError> {
         self.0 += 1;
         let bad = self.0 >= 3;
         Ok(PositionCommand {
@@ -197,13 +211,21 @@ impl PositionController for BrokenAfter {
 #[test]
 fn a_nan_command_stops_the_run_non_finite_at_that_step_with_its_row() {
     let s = builtin("circle");
-    let mut sim = s.build().unwrap();
     let v = VehicleParams::paper();
-    sim.controller = Box::new(Cascade::new(
-        Box::new(BrokenAfter(0)),
-        AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap(),
-        Box::new(HinfAttitude::new(&v, &HinfTuning::default(), 0.001, IntegralAction::On).unwrap()),
-    ));
+    let mut sim = s
+        .build()
+        .unwrap()
+        .with_controller(Box::new(Cascade::new(
+            "broken",
+            Box::new(BrokenAfter(0)),
+            AttitudeFilter::new(FilterKind::ThirdOrder { omega: 30.0 }, 0.001).unwrap(),
+            Box::new(
+                HinfAttitude::new(&v, &HinfTuning::default(), 0.001, IntegralAction::On).unwrap(),
+            ),
+            0.001,
+            50,
+        )))
+        .unwrap();
     let out = sim.run();
     let (reason, t) = diverged(&out);
     assert_eq!(reason, DivergenceReason::NonFinite);
@@ -221,20 +243,19 @@ fn a_nan_command_stops_the_run_non_finite_at_that_step_with_its_row() {
 }
 
 fn measurement(x: &[f64; 12]) -> Measurement {
-    Measurement {
-        position: Vector3::new(x[0], x[1], x[2]),
-        velocity: Vector3::new(x[3], x[4], x[5]),
-        eta: Vector3::new(x[6], x[7], x[8]),
-        eta_dot: Vector3::new(x[9], x[10], x[11]),
-    }
+    Measurement::from_euler(
+        Vector3::new(x[0], x[1], x[2]),
+        Vector3::new(x[3], x[4], x[5]),
+        Vector3::new(x[6], x[7], x[8]),
+        Vector3::new(x[9], x[10], x[11]),
+    )
 }
 
-fn hover_reference() -> PathSample {
-    PathSample {
-        position: Vector3::new(0.0, 0.0, 1.0),
+fn hover_reference() -> Reference {
+    Reference {
         velocity: Vector3::zeros(),
         acceleration: Vector3::zeros(),
-        yaw: 0.0,
+        ..Reference::hold(Vector3::new(0.0, 0.0, 1.0), 0.0)
     }
 }
 
@@ -334,12 +355,7 @@ proptest! {
         saturated in proptest::array::uniform3(proptest::bool::ANY),
     ) {
         let mut c = controllers();
-        let m = Measurement {
-            position: Vector3::from(p),
-            velocity: Vector3::from(v),
-            eta: Vector3::new(phi, theta, psi),
-            eta_dot: Vector3::from(rates),
-        };
+        let m = Measurement::from_euler(Vector3::from(p), Vector3::from(v), Vector3::new(phi, theta, psi), Vector3::from(rates));
         let mut r = hover_reference();
         r.yaw = yaw_ref;
         let limits = CommandLimits::default();

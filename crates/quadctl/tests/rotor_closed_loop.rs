@@ -33,7 +33,7 @@ fn circle_rotors_completes_within_the_rms_bound_for_three_parameter_sets() {
         let s = with_delta(delta);
         let out = s.build().unwrap().run();
         let rms = rms_error(&out.trace, Window::From(10.0), Signal::Position);
-        let m = metrics::compute_run(&out);
+        let m = metrics::score(&out);
         let mut ideal = s.clone();
         ideal.plant.model = PlantModelConfig::ideal();
         ideal.vehicle = s.vehicle.without_rotor_keys();
@@ -115,7 +115,7 @@ fn hover_gusty_holds_its_hover_in_moderate_turbulence() {
     let (lo, hi) = speeds
         .iter()
         .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-    let m = metrics::compute_run(&out);
+    let m = metrics::score(&out);
     println!(
         "hover-gusty: position RMS {rms:.4} m, max {max:.4} m, wind speed {lo:.2}–{hi:.2} m/s, \
          rotor saturation {:.3}",

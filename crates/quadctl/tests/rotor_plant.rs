@@ -7,7 +7,7 @@ use quadctl::model::allocation::{AllocationMode, Allocator};
 use quadctl::model::presets::VehiclePreset;
 use quadctl::model::rotor_geometry::RotorGeometry;
 use quadctl::model::rotors::{RotorParams, RotorPlant, RotorState};
-use quadctl::model::{AppliedInput, Plant, PlantParams, PlantState, Saturation, Wrench};
+use quadctl::model::{AppliedInput, PlantParams, PlantState, RigidBody, Saturation, Wrench};
 use serde_json::Value;
 
 fn vec3(v: &Value) -> Vector3<f64> {
@@ -139,7 +139,7 @@ fn aero_off_without_motor_lag_reproduces_the_ideal_plant_for_2_s() {
         ..preset.rotors()
     };
     let rotor_plant = RotorPlant::new(body, &rotors, 1.0, false).unwrap();
-    let ideal = Plant::new(body);
+    let ideal = RigidBody::new(body);
     let allocator = Allocator::new(
         &rotors.geometry,
         rotors.k_eta,

@@ -314,7 +314,7 @@ fn keep_traces(c: &Campaign, dir: &Path, rows: &[RunRow], k: usize) -> Result<()
                 let out = dir
                     .join("traces")
                     .join(format!("{stem}-{}-draw{}", controller.label, r.draw));
-                let m = metrics::compute(&run.trace);
+                let m = metrics::score(&run);
                 let times = metrics::control_time(&run.control_times);
                 output::write_run(&out, &s, &run, &m, &times).map_err(|e| format!("{e:#}"))?;
             }

@@ -203,7 +203,7 @@ pub fn run(
                 .build()
                 .map_err(|e| anyhow::anyhow!("{}: {e}", variant.name))?;
             let output = sim.run();
-            let metrics = metrics::compute(&output.trace);
+            let metrics = metrics::score(&output);
             let control_time = metrics::control_time(&output.control_times);
             output::write_run(
                 &dir.join("runs").join(variant.name),
@@ -368,7 +368,7 @@ impl Section {
     pub fn qp_table(&self) -> Block {
         let mut rows = Vec::new();
         for r in &self.runs {
-            let Some(QpStats { height, xy }) = r.output.qp_stats else {
+            let Some(QpStats { height, xy }) = r.output.controller.get::<QpStats>().copied() else {
                 continue;
             };
             for (name, s) in [("height", height), ("x–y", xy)] {

@@ -15,7 +15,7 @@ use crate::output;
 use crate::plot::{self, RunView};
 use quadctl::analysis::{rms_error, Signal, Window};
 use quadctl::metrics::{self, Metrics};
-use quadctl::model::PlantKind;
+use quadctl::scenario::PlantKind;
 use quadctl::scenario::{ControllerKind, PlantModelConfig, Scenario};
 use quadctl::sim::RunOutput;
 use rayon::prelude::*;
@@ -170,7 +170,7 @@ pub fn run(dir: &Path, sets: &[String]) -> anyhow::Result<RotorSection> {
         .into_par_iter()
         .map(|(case, s)| -> anyhow::Result<RotorRun> {
             let output = s.build().map_err(|e| anyhow::anyhow!("{e}"))?.run();
-            let metrics = metrics::compute_run(&output);
+            let metrics = metrics::score(&output);
             let times = metrics::control_time(&output.control_times);
             output::write_run(
                 &dir.join("runs").join(case.name()),

@@ -17,7 +17,7 @@ use super::builtin;
 use super::draws::Draw;
 use super::spec::{CampaignFile, CampaignSpec, SpecError};
 use super::value::Value;
-use crate::metrics::{Metrics, MetricsAccumulator};
+use crate::metrics::{run_scored, Keep, Metrics};
 use crate::scenario::load::{self, LoadError, Source};
 use crate::scenario::Scenario;
 use crate::sim::{RunOutput, Termination};
@@ -468,12 +468,9 @@ impl Campaign {
             }
         };
         // Control times are not a campaign output (and two clock reads per update cost ~2 %).
-        sim.measure_control_time = false;
+        sim.set_measure_control_time(false);
         // No trace: the metrics accumulated online (docs/campaign.md §3).
-        let mut acc =
-            MetricsAccumulator::new(sim.timing.plant_step()).with_allocation(sim.allocation());
-        let run = sim.run_with(&mut acc);
-        let m = acc.finish();
+        let (run, m) = run_scored(&mut sim, Keep::Nothing);
         // Into a vector of its own size: collecting `metric_values(..).into_iter()` would reuse
         // its 32-byte-pair buffer in place and keep 1 kB per row for the whole campaign.
         let named = metric_values(&m);

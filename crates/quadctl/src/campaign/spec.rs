@@ -39,7 +39,6 @@
 
 use super::draws::{Distribution, DrawPlan, Source, Varied, VaryError, DISTRIBUTION_NAMES};
 use super::value::Value;
-use crate::scenario::ControllerKind;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
 use thiserror::Error;
@@ -311,13 +310,15 @@ impl CampaignSpec {
     }
 }
 
-/// Whether `name` is a `controller.kind` of the scenario (asks the scenario's own type, so a new
-/// kind is accepted as soon as it exists); Err holds serde's message listing the kinds.
-fn controller_kind(name: &str) -> Result<ControllerKind, String> {
+/// Whether `name` is a `controller.kind` of the controller registry (built-in or registered by
+/// the user, so a new kind is accepted as soon as it is registered); Err holds the message
+/// listing the kinds, as a scenario file gets it.
+fn controller_kind(name: &str) -> Result<String, String> {
     use serde::de::value::{Error, StrDeserializer};
     use serde::de::IntoDeserializer;
     let de: StrDeserializer<'_, Error> = name.into_deserializer();
-    ControllerKind::deserialize(de).map_err(|e| e.to_string())
+    crate::scenario::kinds::deserialize_kind(de, crate::scenario::registry::controllers())
+        .map_err(|e| e.to_string())
 }
 
 impl CampaignFile {

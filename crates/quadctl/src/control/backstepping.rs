@@ -26,8 +26,8 @@ use super::{
 use crate::control::reference::THRUST_DIVISOR_FLOOR;
 use crate::error::{check, ControlError, ParamError};
 use crate::model::kinematics::wrap_angle;
-use crate::model::{Measurement, VehicleParams};
-use crate::path::PathSample;
+use crate::model::VehicleParams;
+use crate::signals::{Measurement, Reference};
 use nalgebra::{Vector2, Vector3};
 
 const POSITION: &str = "backstepping position";
@@ -227,7 +227,7 @@ impl PositionController for BacksteppingPosition {
         self.chi.reset();
     }
 
-    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+    fn update(&mut self, m: &Measurement, r: &Reference) -> Result<PositionCommand, ControlError> {
         check_position_inputs(POSITION, m, r)?;
         let e1 = r.position - m.position;
         let e1_dot = r.velocity - m.velocity;

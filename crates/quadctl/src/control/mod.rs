@@ -12,10 +12,11 @@
 //! - [`backstepping`]: the integral backstepping baseline (S23);
 //! - [`cascade`]: position controller, filter and attitude controller composed.
 //!
-//! Two traits for the loops, because each has two implementations: a [`PositionController`]
+//! The simulator flies any [`Controller`] ([`controller`]: a measurement and a reference in, an
+//! actuation out, on the controller's own period). The paper's two laws are each a [`Cascade`],
+//! which composes two traits, because each has two implementations: a [`PositionController`]
 //! (E-SSPC, the backstepping position part) and an [`AttitudeController`] (H∞, the backstepping
-//! attitude part); and one for a whole flight controller, [`Controller`], which the simulator is
-//! generic over ([`Cascade`] composes a position and an attitude controller with the filter).
+//! attitude part), with the filter between them.
 //! Gains are immutable validated values; controller state is only the integrators (and the
 //! filter's state).
 //!
@@ -58,24 +59,15 @@
 //! ```
 //! use nalgebra::Vector3;
 //! use quadctl::control::{CommandLimits, Esspc, EsspcTuning, IntegralAction, PositionController};
-//! use quadctl::model::{Measurement, VehicleParams};
-//! use quadctl::path::PathSample;
+//! use quadctl::model::VehicleParams;
+//! use quadctl::signals::{Measurement, Reference};
 //!
 //! let vehicle = VehicleParams::paper();
 //! let limits = CommandLimits::default();
 //! let mut esspc = Esspc::new(&vehicle, &EsspcTuning::default(), &limits, 0.05, IntegralAction::On)?;
-//! let at_rest = Measurement {
-//!     position: Vector3::zeros(),
-//!     velocity: Vector3::zeros(),
-//!     eta: Vector3::zeros(),
-//!     eta_dot: Vector3::zeros(),
-//! };
-//! let reference = PathSample {
-//!     position: Vector3::new(1.0, 0.0, 1.0),
-//!     velocity: Vector3::zeros(),
-//!     acceleration: Vector3::zeros(),
-//!     yaw: 0.0,
-//! };
+//! let z = Vector3::zeros();
+//! let at_rest = Measurement::from_euler(z, z, z, z);
+//! let reference = Reference::hold(Vector3::new(1.0, 0.0, 1.0), 0.0);
 //! let command = esspc.update(&at_rest, &reference)?;
 //! assert!(command.thrust.is_finite() && command.attitude.iter().all(|v| v.is_finite()));
 //! assert!(command.thrust > vehicle.hover_thrust()); // U1 > m g = 7.26 N
@@ -86,6 +78,7 @@
 
 pub mod backstepping;
 pub mod cascade;
+pub mod controller;
 pub mod esspc;
 pub mod filter;
 pub mod hinf;
@@ -94,14 +87,14 @@ pub mod inversion;
 pub mod reference;
 
 pub use cascade::Cascade;
+pub use controller::{ControlRecord, Controller};
 pub use esspc::{Esspc, EsspcTuning};
 pub use filter::{AttitudeFilter, AttitudeReference, FilterKind};
 pub use hinf::{HinfAttitude, HinfGains, HinfTuning};
 pub use integrator::IntegralAction;
 
 use crate::error::{check, ConfigError, ControlError, Rule};
-use crate::model::Measurement;
-use crate::path::PathSample;
+use crate::signals::{Diagnostics, Measurement, Reference};
 use nalgebra::Vector3;
 
 /// The position controller's own limits (`[controller]`: `thrust_min_n`, `thrust_max_n`,
@@ -189,7 +182,7 @@ pub struct PositionCommand {
 pub(crate) fn check_position_inputs(
     controller: &'static str,
     m: &Measurement,
-    r: &PathSample,
+    r: &Reference,
 ) -> Result<(), ControlError> {
     if !m.is_finite() {
         return Err(ControlError::NonFiniteInput {
@@ -197,9 +190,7 @@ pub(crate) fn check_position_inputs(
             what: "measurement",
         });
     }
-    let finite = |v: &Vector3<f64>| v.iter().all(|x| x.is_finite());
-    if !(finite(&r.position) && finite(&r.velocity) && finite(&r.acceleration) && r.yaw.is_finite())
-    {
+    if !r.is_finite() {
         return Err(ControlError::NonFiniteInput {
             controller,
             what: "path sample",
@@ -216,7 +207,7 @@ impl PositionCommand {
     }
 }
 
-/// An outer-loop controller: (measurement, path sample) → (U1, ηc), at Δt.
+/// An outer-loop controller: (measurement, reference) → (U1, ηc), at Δt.
 pub trait PositionController: Send {
     /// Zeroes the integrators.
     fn reset(&mut self);
@@ -229,13 +220,13 @@ pub trait PositionController: Send {
     fn update(
         &mut self,
         measurement: &Measurement,
-        reference: &PathSample,
+        reference: &Reference,
     ) -> Result<PositionCommand, ControlError>;
 
-    /// The QP statistics since the last reset, for a controller that solves QPs (the E-SSPC
-    /// with `constraints = "qp"`, (S30)–(S32)); `None` otherwise.
-    fn qp_stats(&self) -> Option<esspc::QpStats> {
-        None
+    /// Its statistics since the last reset (the E-SSPC with `constraints = "qp"`: its
+    /// [`esspc::QpStats`], (S30)–(S32)); none otherwise.
+    fn diagnostics(&self) -> Diagnostics {
+        Diagnostics::none()
     }
 }
 
@@ -288,44 +279,4 @@ pub trait AttitudeController: Send {
     /// A [`ControlError`] when an input is not finite (see [`AttitudeInput::check_finite`]) or
     /// the computed torque is not; the simulator then ends the run `controller_error`.
     fn update(&mut self, input: &AttitudeInput) -> Result<Vector3<f64>, ControlError>;
-}
-
-/// A whole flight controller as the simulator drives it: a position update at Δt and an
-/// attitude update at h_att (the cascade of the paper's Fig. 2 is one: [`Cascade`]). A new
-/// controller (for example a geometric one on SE(3)) implements this and flies in the simulator
-/// unchanged.
-pub trait Controller: Send + std::fmt::Debug {
-    /// Zeroes the controller's state before a run; `eta` \[rad\] is the measured attitude (the
-    /// attitude reference starts there).
-    fn reset(&mut self, eta: &Vector3<f64>);
-
-    /// One outer update at Δt: thrust and attitude command for this instant.
-    ///
-    /// # Errors
-    /// A [`ControlError`] when an input or a computed value is not finite, or a matrix cannot
-    /// be factorised; the simulator then ends the run `controller_error`.
-    fn position_update(
-        &mut self,
-        measurement: &Measurement,
-        reference: &PathSample,
-    ) -> Result<PositionCommand, ControlError>;
-
-    /// One inner update at h_att with the attitude command `eta_c` \[rad\] in force and the body
-    /// torques the actuator clamped on the previous plant step: the attitude reference used
-    /// (logged) and the generalised torque τηa [N·m], or the error that ends the run.
-    fn attitude_update(
-        &mut self,
-        measurement: &Measurement,
-        eta_c: &Vector3<f64>,
-        torque_saturated: [bool; 3],
-    ) -> (AttitudeReference, Result<Vector3<f64>, ControlError>);
-
-    /// The attitude reference of the next inner update (logged on rows without one).
-    fn attitude_reference(&self) -> AttitudeReference;
-
-    /// The QP statistics of the run so far (S30)–(S32) — the simulator puts them in its
-    /// [`crate::sim::RunOutput`] —; `None` for a controller that solves no QP.
-    fn qp_stats(&self) -> Option<esspc::QpStats> {
-        None
-    }
 }

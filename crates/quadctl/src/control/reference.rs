@@ -14,7 +14,7 @@
 //! | `ux`, `uy` | uxr, uyr | reference virtual inputs (ẍ = ux U1/m) | – |
 
 use crate::model::VehicleParams;
-use crate::path::PathSample;
+use crate::signals::Reference;
 
 /// `controller.esspc.reference_thrust`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -48,7 +48,7 @@ pub const THRUST_DIVISOR_FLOOR: f64 = 0.1;
 
 /// (S12) for the path sample `r` and the design vehicle.
 pub fn reference_inputs(
-    r: &PathSample,
+    r: &Reference,
     vehicle: &VehicleParams,
     mode: ReferenceThrust,
 ) -> ReferenceInputs {
@@ -73,12 +73,10 @@ mod tests {
     use super::*;
     use nalgebra::Vector3;
 
-    fn sample(acc: Vector3<f64>) -> PathSample {
-        PathSample {
-            position: Vector3::zeros(),
-            velocity: Vector3::zeros(),
+    fn sample(acc: Vector3<f64>) -> Reference {
+        Reference {
             acceleration: acc,
-            yaw: 0.0,
+            ..Reference::hold(Vector3::zeros(), 0.0)
         }
     }
 

@@ -93,14 +93,19 @@ impl ActuatorLimits {
         check::positive_all("plant.torque_max_n_m", self.torque_max.as_slice())
     }
 
-    /// (S9): τ_b,cmd = W(η)⁻ᵀ τ_ηa, then U1 and each τ_b,i clamped. `trig` is of the measured η
-    /// of this step. A non-finite command is applied as NaN, never as a limit value
-    /// (`f64::clamp` keeps NaN but would turn ±∞ into a limit), so it reaches the simulator's
-    /// non-finite check.
+    /// (S9): τ_b,cmd = W(η)⁻ᵀ τ_ηa, then U1 and each τ_b,i clamped ([`ActuatorLimits::apply_body`]).
+    /// `trig` is of the measured η of this step.
     pub fn apply(&self, trig: &EulerTrig, thrust: f64, torque_eta: &Vector3<f64>) -> AppliedInput {
+        self.apply_body(thrust, &body_from_generalized_torque(trig, torque_eta))
+    }
+
+    /// (S9) for a body torque: U1 \[N\] and each τ_b,i \[N·m\] clamped. A non-finite command is
+    /// applied as NaN, never as a limit value (`f64::clamp` keeps NaN but would turn ±∞ into a
+    /// limit), so it reaches the simulator's non-finite check.
+    pub fn apply_body(&self, thrust: f64, torque_body: &Vector3<f64>) -> AppliedInput {
         let finite_or_nan = |v: f64| if v.is_finite() { v } else { f64::NAN };
         let thrust = finite_or_nan(thrust);
-        let torque_cmd = body_from_generalized_torque(trig, torque_eta).map(finite_or_nan);
+        let torque_cmd = torque_body.map(finite_or_nan);
         let mut saturation = Saturation {
             thrust: thrust < self.thrust_min || thrust > self.thrust_max,
             torque: [false; 3],

@@ -193,6 +193,12 @@ impl Allocator {
         (self.thrust_min, self.thrust_max)
     }
 
+    /// The wrench [U1 \[N\], τ_b \[N·m\]] that rotor speeds `speeds` \[rad/s\] give with the
+    /// nominal coefficients: A (k_η Ω²) (S27 read backwards).
+    pub fn wrench_of_speeds(&self, speeds: &Vector4<f64>) -> Vector4<f64> {
+        self.matrix * speeds.map(|w| self.k_eta * w * w)
+    }
+
     /// The mode.
     pub fn mode(&self) -> AllocationMode {
         self.mode

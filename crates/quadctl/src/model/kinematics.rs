@@ -11,7 +11,7 @@
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3};
 
 /// Sines and cosines of φ and θ (and ψ), computed once and shared by every matrix of a step.
-#[derive(Debug, Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct EulerTrig {
     /// sin φ
     pub s_phi: f64,

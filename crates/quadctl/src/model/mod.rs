@@ -4,8 +4,8 @@
 //!
 //! The second plant kind, a rotor-level vehicle (S24–S27): [`rotor_geometry`] (layouts),
 //! [`rotors`] (motors, aerodynamics, rigid body), [`allocation`] (from (U1, τ_b) to rotor-speed
-//! commands), [`presets`] (`paper`, `hummingbird`, `crazyflie`); [`plant_kind`] holds either
-//! plant behind one step interface.
+//! commands), [`presets`] (`paper`, `hummingbird`, `crazyflie`). The plants as the simulator
+//! flies them, behind one trait, are in [`crate::plant`].
 
 pub mod actuator;
 pub mod allocation;
@@ -14,7 +14,6 @@ pub mod disturbance;
 pub mod kinematics;
 pub mod params;
 pub mod plant;
-pub mod plant_kind;
 pub mod presets;
 pub mod rotor_geometry;
 pub mod rotors;
@@ -24,5 +23,4 @@ pub use design::{RotationalModel, RotationalTerms};
 pub use disturbance::{Channel, Disturbance, Disturbances, Profile, Wrench};
 pub use kinematics::EulerTrig;
 pub use params::{PlantParams, VehicleParams};
-pub use plant::{Measurement, Plant, PlantState};
-pub use plant_kind::{Actuation, PlantKind, PlantModel, RotorVehicle, VehicleState};
+pub use plant::{PlantState, RigidBody};

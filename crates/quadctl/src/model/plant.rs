@@ -34,29 +34,6 @@ pub struct PlantState {
     pub body_rate: Vector3<f64>,
 }
 
-/// The full-state measurement the controllers receive (docs/model.md §3): p, v, η from q, η̇ = W⁻¹ ω.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Measurement {
-    /// Position \[m\].
-    pub position: Vector3<f64>,
-    /// Velocity [m/s].
-    pub velocity: Vector3<f64>,
-    /// Euler angles η = [φ θ ψ] \[rad\], ψ in (−π, π].
-    pub eta: Vector3<f64>,
-    /// Euler rates η̇ [rad/s].
-    pub eta_dot: Vector3<f64>,
-}
-
-impl Measurement {
-    /// Every component finite.
-    pub fn is_finite(&self) -> bool {
-        self.position.iter().all(|v| v.is_finite())
-            && self.velocity.iter().all(|v| v.is_finite())
-            && self.eta.iter().all(|v| v.is_finite())
-            && self.eta_dot.iter().all(|v| v.is_finite())
-    }
-}
-
 impl PlantState {
     /// A state from position \[m\], velocity [m/s], Euler angles \[rad\] and body rate [rad/s].
     pub fn from_euler(
@@ -78,24 +55,13 @@ impl PlantState {
         euler_from_quaternion(&self.attitude)
     }
 
-    /// What the controllers measure.
-    pub fn measure(&self) -> Measurement {
-        self.measure_with_trig().0
-    }
-
-    /// The measurement and the sines and cosines of its angles (for the actuator's W⁻ᵀ).
-    pub fn measure_with_trig(&self) -> (Measurement, EulerTrig) {
+    /// η from q, η̇ = W⁻¹ ω \[rad, rad/s\] and the sines and cosines of η (S1–S2), computed once
+    /// per step and shared by the measurement and the validity check.
+    #[inline]
+    pub fn euler_with_trig(&self) -> (Vector3<f64>, Vector3<f64>, EulerTrig) {
         let (eta, trig) = euler_and_trig_from_quaternion(&self.attitude);
         let eta_dot = trig.euler_rate_matrix_inverse() * self.body_rate;
-        (
-            Measurement {
-                position: self.position,
-                velocity: self.velocity,
-                eta,
-                eta_dot,
-            },
-            trig,
-        )
+        (eta, eta_dot, trig)
     }
 
     /// Every component finite.
@@ -204,13 +170,13 @@ impl Mul<f64> for Flat {
     }
 }
 
-/// The plant: parameters and the right-hand side of (S7).
+/// The ideal plant's rigid body: parameters and the right-hand side of (S7).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Plant {
+pub struct RigidBody {
     params: PlantParams,
 }
 
-impl Plant {
+impl RigidBody {
     /// A plant with these parameters.
     pub fn new(params: PlantParams) -> Self {
         Self { params }
@@ -262,7 +228,7 @@ impl Plant {
     /// One RK4 step from time `t` \[s\] where the input and the wrench may depend on the stage
     /// time and state (`inputs(t_stage, state_stage)`, the stage attitude normalised). Used to
     /// apply a generalised torque continuously, τ_b = W(η)⁻ᵀ τ_η(t), when comparing with the
-    /// design model; the simulator holds them constant ([`Plant::step`]).
+    /// design model; the simulator holds them constant ([`RigidBody::step`]).
     #[inline]
     pub fn step_with<F>(&self, state: &PlantState, t: f64, h: f64, inputs: F) -> PlantState
     where
@@ -277,10 +243,10 @@ impl Plant {
     }
 }
 
-/// (S7) with the input and the wrench held over the step ([`Plant::step`]): the same
-/// operations as [`Plant::step_with`] with constant inputs, always inlined into the RK4 stages.
+/// (S7) with the input and the wrench held over the step ([`RigidBody::step`]): the same
+/// operations as [`RigidBody::step_with`] with constant inputs, always inlined into the RK4 stages.
 struct HeldInput<'a> {
-    plant: &'a Plant,
+    plant: &'a RigidBody,
     input: &'a AppliedInput,
     wrench: &'a Wrench,
 }

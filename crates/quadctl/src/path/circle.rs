@@ -6,8 +6,9 @@
 //!
 //! The paper's: cx = cy = 0, r = 0.5 m, z = 3 − 2 cos(πt/20) m, ψ = 0.
 
-use super::{Path, PathSample};
+use super::Path;
 use crate::error::{check, ParamError};
+use crate::signals::Reference;
 use nalgebra::Vector3;
 
 /// A validated circle in x–y with a sinusoidal height (built by [`Circle::new`]).
@@ -97,11 +98,12 @@ impl Circle {
 }
 
 impl Path for Circle {
-    fn sample(&self, t: f64) -> PathSample {
+    fn sample(&self, t: f64) -> Reference {
         let w = 2.0 * std::f64::consts::PI / self.period;
         let (s, c) = (w * t).sin_cos();
         let (r, a) = (self.radius, self.z_amplitude);
-        PathSample {
+        let (w3, w4) = (w * w * w, w * w * w * w);
+        Reference {
             position: Vector3::new(
                 self.center[0] + r * c,
                 self.center[1] + r * s,
@@ -109,7 +111,11 @@ impl Path for Circle {
             ),
             velocity: Vector3::new(-r * w * s, r * w * c, a * w * s),
             acceleration: Vector3::new(-r * w * w * c, -r * w * w * s, a * w * w * c),
+            jerk: Vector3::new(r * w3 * s, -r * w3 * c, -a * w3 * s),
+            snap: Vector3::new(r * w4 * c, r * w4 * s, -a * w4 * c),
             yaw: self.yaw,
+            yaw_rate: 0.0,
+            yaw_acceleration: 0.0,
         }
     }
 }

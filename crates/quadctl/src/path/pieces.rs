@@ -10,10 +10,11 @@
 //! Piece boundaries are integer plant-step counts; they are stored as `n as f64 * h`, so
 //! comparing them with t_k = k h decides exactly as comparing k with n (see [`crate::grid`]).
 
-use super::{Path, PathSample};
+use super::Path;
 use crate::error::check;
 use crate::error::{ParamError, Rule};
 use crate::grid;
+use crate::signals::Reference;
 use nalgebra::{Vector2, Vector3};
 
 /// `path.piece[i].kind`.
@@ -86,8 +87,8 @@ impl PieceShape {
 
 /// One `[[path.piece]]` table: the keys every kind takes, and its shape.
 #[derive(Debug, Clone, Copy, PartialEq)]
-#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
-#[cfg_attr(feature = "serde", serde(try_from = "crate::scenario::raw::PieceRaw"))]
+// Read from a file through the scenario layer (`scenario::raw`, which implements `Deserialize`).
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct PieceConfig {
     /// What the piece does (`kind` and its keys).
     #[cfg_attr(feature = "serde", serde(flatten))]
@@ -150,11 +151,15 @@ pub struct Pieces {
 
 impl Shape {
     /// Position, velocity, acceleration at normalised time τ ∈ [0, 1] of a piece of duration `d`.
-    fn eval(&self, tau: f64, d: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+    /// Position and its first four derivatives at τ = (t − t_i)/d ∈ [0, 1] of a piece lasting
+    /// `d` \[s\]: [p, ṗ, p̈, p⁽³⁾, p⁽⁴⁾].
+    fn eval(&self, tau: f64, d: f64) -> [Vector3<f64>; 5] {
         let zero = Vector3::zeros();
         match *self {
-            Shape::Hold { at } => (at, zero, zero),
-            Shape::Line { from, to } => (from + (to - from) * tau, (to - from) / d, zero),
+            Shape::Hold { at } => [at, zero, zero, zero, zero],
+            Shape::Line { from, to } => {
+                [from + (to - from) * tau, (to - from) / d, zero, zero, zero]
+            }
             Shape::Arc {
                 center,
                 radius,
@@ -164,25 +169,36 @@ impl Shape {
             } => {
                 let rate = sweep / d;
                 let (s, c) = (angle0 + sweep * tau).sin_cos();
-                (
+                let (r3, r4) = (rate * rate * rate, rate * rate * rate * rate);
+                [
                     Vector3::new(center.x + radius * c, center.y + radius * s, z),
                     Vector3::new(-radius * rate * s, radius * rate * c, 0.0),
                     Vector3::new(-radius * rate * rate * c, -radius * rate * rate * s, 0.0),
-                )
+                    Vector3::new(radius * r3 * s, -radius * r3 * c, 0.0),
+                    Vector3::new(radius * r4 * c, radius * r4 * s, 0.0),
+                ]
             }
             Shape::Smooth { from, to } => {
                 let (t2, t3) = (tau * tau, tau * tau * tau);
                 let s = 10.0 * t3 - 15.0 * t3 * tau + 6.0 * t3 * t2;
                 let s_dot = (30.0 * t2 - 60.0 * t3 + 30.0 * t2 * t2) / d;
                 let s_ddot = (60.0 * tau - 180.0 * t2 + 120.0 * t3) / (d * d);
+                let s_jerk = (60.0 - 360.0 * tau + 360.0 * t2) / (d * d * d);
+                let s_snap = (-360.0 + 720.0 * tau) / (d * d * d * d);
                 let delta = to - from;
-                (from + delta * s, delta * s_dot, delta * s_ddot)
+                [
+                    from + delta * s,
+                    delta * s_dot,
+                    delta * s_ddot,
+                    delta * s_jerk,
+                    delta * s_snap,
+                ]
             }
         }
     }
 
     fn end_point(&self) -> Vector3<f64> {
-        self.eval(1.0, 1.0).0
+        self.eval(1.0, 1.0)[0]
     }
 }
 
@@ -290,22 +306,26 @@ impl Pieces {
 }
 
 impl Path for Pieces {
-    fn sample(&self, t: f64) -> PathSample {
+    fn sample(&self, t: f64) -> Reference {
         // The last piece whose start is ≤ t (the first one before its start).
         let i = self.pieces.iter().rposition(|p| t >= p.start).unwrap_or(0);
         let p = &self.pieces[i];
         let d = p.end - p.start;
         let last = i + 1 == self.pieces.len();
-        let (position, velocity, acceleration) = if last && t > p.end {
-            (p.shape.end_point(), Vector3::zeros(), Vector3::zeros())
-        } else {
-            p.shape.eval(((t - p.start) / d).clamp(0.0, 1.0), d)
-        };
-        PathSample {
+        if last && t > p.end {
+            return Reference::hold(p.shape.end_point(), p.yaw);
+        }
+        let [position, velocity, acceleration, jerk, snap] =
+            p.shape.eval(((t - p.start) / d).clamp(0.0, 1.0), d);
+        Reference {
             position,
             velocity,
             acceleration,
+            jerk,
+            snap,
             yaw: p.yaw,
+            yaw_rate: 0.0,
+            yaw_acceleration: 0.0,
         }
     }
 }

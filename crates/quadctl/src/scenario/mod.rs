@@ -11,20 +11,27 @@
 //! disturbances (the built-in scenario files, `scenarios/*.toml`, list the paper's gusts
 //! explicitly).
 
+mod build;
 #[cfg(feature = "toml")]
 pub mod builtin;
 pub mod disturbance;
+pub mod kinds;
 #[cfg(feature = "toml")]
 pub mod load;
+pub mod path;
+pub mod plant_kind;
 #[cfg(feature = "serde")]
 #[doc(hidden)]
 pub mod raw;
+pub mod registry;
 pub mod tables;
 pub mod vehicle;
 pub mod wind;
 
-pub use crate::model::PlantKind;
 pub use disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
+pub use kinds::{KindTable, SensorsConfig};
+pub use path::{CircleConfig, PathConfig, PathKind, PiecesConfig};
+pub use plant_kind::PlantKind;
 pub use tables::{
     ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
     SimulationConfig, TerminationConfig, TimingConfig,
@@ -32,15 +39,8 @@ pub use tables::{
 pub use vehicle::{ActuatorKind, PlantConfig, PlantModelConfig, VehicleConfig};
 pub use wind::{TurbulenceConfig, TurbulenceModel, WindConfig, WindGustConfig};
 
-use crate::control::backstepping::{BacksteppingAttitude, BacksteppingPosition};
-use crate::control::{
-    AttitudeController, AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionController,
-};
-use crate::error::{check, ConfigError, Rule};
-use crate::model::Disturbances;
-use crate::path::PathConfig;
-use crate::sim::{Simulation, Timing};
-use crate::wind::WindField;
+use crate::error::ConfigError;
+use crate::sim::Timing;
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,6 +83,12 @@ pub struct Scenario {
     /// `[wind]` (S28–S29; felt by the rotor plant only).
     #[cfg_attr(feature = "serde", serde(default))]
     pub wind: WindConfig,
+    /// `[sensors]` (ideal by default, and then not written out).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "SensorsConfig::is_default")
+    )]
+    pub sensors: SensorsConfig,
 }
 
 impl Scenario {
@@ -106,130 +112,5 @@ impl Scenario {
             self.timing.position_step_s,
             self.duration_s,
         )
-    }
-
-    /// Validates every value and builds the simulation.
-    ///
-    /// # Errors
-    /// The first value that breaks a rule, as a [`ConfigError`] with its dotted key.
-    pub fn build(&self) -> Result<Simulation, ConfigError> {
-        if self.name.trim().is_empty() {
-            return Err(ConfigError::new(
-                "name",
-                Rule::Other("must not be empty".into()),
-            ));
-        }
-        check::positive("duration_s", self.duration_s)?;
-        let timing = self.timing()?;
-        let h = timing.plant_step();
-        let vehicle = self.vehicle.params()?;
-        let plant = self.plant.build(&self.vehicle)?;
-        // The rotor plant starts with its rotors at the speed that carries the nominal weight.
-        let initial = plant.initial_state(self.initial.state()?, vehicle.hover_thrust());
-        let wind_spec = self.wind.spec(h)?;
-        let wind = match plant.kind() {
-            PlantKind::Rotors => WindField::new(&wind_spec, h)?,
-            PlantKind::Ideal => WindField::calm(),
-        };
-        let path = self.path.build(h)?;
-        // Extreme path parameters (a period of 1e-300 s) can overflow its derivatives: refuse a
-        // path that is not finite at the start or the end rather than fly a NaN.
-        for t in [0.0, timing.duration()] {
-            let p = path.sample(t);
-            let finite = |v: &nalgebra::Vector3<f64>| v.iter().all(|x| x.is_finite());
-            if !(finite(&p.position)
-                && finite(&p.velocity)
-                && finite(&p.acceleration)
-                && p.yaw.is_finite())
-            {
-                return Err(ConfigError::new(
-                    "path",
-                    Rule::Other(format!(
-                        "the reference (position, velocity, acceleration, yaw) is not finite at \
-                         t = {t} s"
-                    )),
-                ));
-            }
-        }
-        let disturbances = Disturbances::new(
-            self.disturbance
-                .iter()
-                .enumerate()
-                .map(|(i, d)| d.build(i, h))
-                .collect::<Result<_, _>>()?,
-        );
-        self.simulation.validate()?;
-        let limits = self.termination.limits()?;
-
-        let c = &self.controller;
-        let command_limits = c.limits()?;
-        let (dt, h_att) = (timing.position_step(), timing.attitude_step());
-        let integral = c.integral();
-        let position_key = param_key("timing.position_step_s");
-        let attitude_key = param_key("timing.attitude_step_s");
-        let (position, attitude): (Box<dyn PositionController>, Box<dyn AttitudeController>) =
-            match &c.law {
-                ControlLaw::MpcHinf { esspc, hinf } => (
-                    Box::new(
-                        Esspc::new(&vehicle, esspc, &command_limits, dt, integral)
-                            .map_err(|e| e.at(position_key("controller.esspc")))?,
-                    ),
-                    Box::new(
-                        HinfAttitude::new(&vehicle, hinf, h_att, integral)
-                            .map_err(|e| e.at(attitude_key("controller.hinf")))?,
-                    ),
-                ),
-                ControlLaw::Backstepping { backstepping } => (
-                    Box::new(
-                        BacksteppingPosition::new(
-                            &vehicle,
-                            backstepping,
-                            &command_limits,
-                            dt,
-                            integral,
-                        )
-                        .map_err(|e| e.at(position_key("controller.backstepping")))?,
-                    ),
-                    Box::new(
-                        BacksteppingAttitude::new(&vehicle, backstepping, h_att, integral)
-                            .map_err(|e| e.at(attitude_key("controller.backstepping")))?,
-                    ),
-                ),
-            };
-        let filter = AttitudeFilter::new(c.filter.kind(), h_att).map_err(|e| {
-            e.at(|n| match n {
-                "omega" => "controller.filter.omega_rad_s".into(),
-                _ => "timing.attitude_step_s".into(),
-            })
-        })?;
-        Ok(Simulation {
-            timing,
-            plant,
-            disturbances,
-            wind,
-            path,
-            controller: Box::new(Cascade::new(position, filter, attitude)),
-            initial,
-            limits,
-            measure_control_time: true,
-        })
-    }
-}
-
-/// Maps the parameter names of a controller constructor ([`crate::error::ParamError`]) to the
-/// scenario's dotted keys: `step` is the loop's step key `step_key`, a name the constructor
-/// reports with a key of its own (the vehicle's and the command limits', validated before)
-/// stays, any other is a key of the controller's `table` (`w1` → `controller.hinf.w1`).
-fn param_key(step_key: &'static str) -> impl Fn(&'static str) -> Box<dyn Fn(&str) -> String> {
-    move |table| {
-        Box::new(move |name: &str| {
-            if name == "step" {
-                step_key.to_string()
-            } else if name.starts_with("vehicle.") || name.starts_with("controller.") {
-                name.to_string()
-            } else {
-                format!("{table}.{name}")
-            }
-        })
     }
 }

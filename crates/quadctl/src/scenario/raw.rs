@@ -18,14 +18,13 @@
 //! `controller.filter.kind = "third-order"`), and required otherwise.
 
 use super::disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
+use super::path::{CircleConfig, PathConfig, PathKind, PiecesConfig};
 use super::tables::{ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName};
 use crate::control::backstepping::BacksteppingGains;
 use crate::control::{EsspcTuning, HinfTuning};
 use crate::error::word_list;
 use crate::model::Channel;
-use crate::path::{
-    CircleConfig, PathConfig, PathKind, PieceConfig, PieceKind, PieceShape, PiecesConfig,
-};
+use crate::path::{PieceConfig, PieceKind, PieceShape};
 use crate::scenario::wind::WindGustConfig;
 use crate::wind::WindAxis;
 use serde::Deserialize;
@@ -163,6 +162,15 @@ pub struct PieceRaw {
     to_m: Option<[f64; 3]>,
     center_m: Option<[f64; 2]>,
     sweep_rad: Option<f64>,
+}
+
+/// A `[[path.piece]]` table is read as its union of keys, then checked against its kind.
+impl<'de> Deserialize<'de> for PieceConfig {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        PieceRaw::deserialize(d)?
+            .try_into()
+            .map_err(serde::de::Error::custom)
+    }
 }
 
 impl TryFrom<PieceRaw> for PieceConfig {
@@ -343,7 +351,8 @@ impl TryFrom<FilterRaw> for FilterConfig {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ControllerRaw {
-    kind: Option<ControllerKind>,
+    #[serde(default, deserialize_with = "controller_word")]
+    kind: Option<String>,
     integral_action: Option<bool>,
     tilt_max_rad: Option<f64>,
     thrust_min_n: Option<f64>,
@@ -353,18 +362,74 @@ pub struct ControllerRaw {
     esspc: Option<EsspcTuning>,
     hinf: Option<HinfTuning>,
     backstepping: Option<BacksteppingGains>,
+    custom: Option<serde_json::Map<String, serde_json::Value>>,
+}
+
+/// `controller.kind`: a word of the controller registry.
+fn controller_word<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Option<String>, D::Error> {
+    super::kinds::deserialize_kind(d, super::registry::controllers()).map(Some)
 }
 
 impl TryFrom<ControllerRaw> for ControllerConfig {
     type Error = KindError;
 
-    fn try_from(r: ControllerRaw) -> Result<Self, KindError> {
+    fn try_from(mut r: ControllerRaw) -> Result<Self, KindError> {
         let present = [
             ("esspc", r.esspc.is_some()),
             ("hinf", r.hinf.is_some()),
             ("backstepping", r.backstepping.is_some()),
+            ("custom", r.custom.is_some()),
         ];
-        let kind = r.kind.unwrap_or_default();
+        let word = r
+            .kind
+            .take()
+            .unwrap_or_else(|| ControllerKind::default().name().into());
+        let law = match ControllerKind::from_name(&word) {
+            // A registered kind: the common keys and its own `custom` table.
+            None => {
+                const KEYS: &[&str] = &[
+                    "kind",
+                    "integral_action",
+                    "tilt_max_rad",
+                    "thrust_min_n",
+                    "thrust_max_n",
+                    "anti_windup",
+                    "filter",
+                    "custom",
+                ];
+                Kind {
+                    what: "a controller",
+                    name: "registered",
+                    keys: KEYS,
+                }
+                .only(&present)?;
+                ControlLaw::Registered(super::KindTable {
+                    kind: word,
+                    custom: r.custom.take().unwrap_or_default(),
+                })
+            }
+            Some(kind) => Self::builtin_law(kind, &present, &r)?,
+        };
+        let d = ControllerConfig::default();
+        Ok(ControllerConfig {
+            integral_action: r.integral_action.unwrap_or(d.integral_action),
+            tilt_max_rad: r.tilt_max_rad.unwrap_or(d.tilt_max_rad),
+            thrust_min_n: r.thrust_min_n.unwrap_or(d.thrust_min_n),
+            thrust_max_n: r.thrust_max_n.unwrap_or(d.thrust_max_n),
+            anti_windup: r.anti_windup.unwrap_or(d.anti_windup),
+            filter: r.filter.unwrap_or_default(),
+            law,
+        })
+    }
+}
+
+impl ControllerConfig {
+    /// The law of a built-in `kind` from the union of keys, refusing a key of another kind.
+    fn builtin_law(
+        kind: ControllerKind,
+        present: &[(&'static str, bool)],
+        r: &ControllerRaw,
+    ) -> Result<ControlLaw, KindError> {
         let law = match kind {
             ControllerKind::MpcHinf => {
                 const KEYS: &[&str] = &[
@@ -383,9 +448,9 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
                     name: kind.name(),
                     keys: KEYS,
                 }
-                .only(&present)?;
+                .only(present)?;
                 ControlLaw::MpcHinf {
-                    esspc: r.esspc.unwrap_or_default(),
+                    esspc: r.esspc.clone().unwrap_or_default(),
                     hinf: r.hinf.unwrap_or_default(),
                 }
             }
@@ -405,22 +470,13 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
                     name: kind.name(),
                     keys: KEYS,
                 }
-                .only(&present)?;
+                .only(present)?;
                 ControlLaw::Backstepping {
-                    backstepping: r.backstepping.unwrap_or_default(),
+                    backstepping: r.backstepping.clone().unwrap_or_default(),
                 }
             }
         };
-        let d = ControllerConfig::default();
-        Ok(ControllerConfig {
-            integral_action: r.integral_action.unwrap_or(d.integral_action),
-            tilt_max_rad: r.tilt_max_rad.unwrap_or(d.tilt_max_rad),
-            thrust_min_n: r.thrust_min_n.unwrap_or(d.thrust_min_n),
-            thrust_max_n: r.thrust_max_n.unwrap_or(d.thrust_max_n),
-            anti_windup: r.anti_windup.unwrap_or(d.anti_windup),
-            filter: r.filter.unwrap_or_default(),
-            law,
-        })
+        Ok(law)
     }
 }
 
@@ -440,7 +496,7 @@ mod tests {
         let s =
             scenario("[controller]\ntilt_max_rad = 0.4\n[controller.filter]\nomega_rad_s = 20.0\n")
                 .unwrap();
-        assert_eq!(s.controller.kind(), ControllerKind::MpcHinf);
+        assert_eq!(s.controller.kind(), Some(ControllerKind::MpcHinf));
         assert_eq!(s.controller.tilt_max_rad, 0.4);
         assert_eq!(
             s.controller.filter,

@@ -141,7 +141,7 @@ impl TerminationConfig {
     }
 }
 
-/// `controller.kind`: which cascade.
+/// `controller.kind` of a built-in law (the registry may hold more kinds).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ControllerKind {
     /// E-SSPC position loop + nonlinear H∞ attitude loop (the paper's structure).
@@ -244,6 +244,10 @@ pub enum ControlLaw {
         /// `[controller.backstepping]`.
         backstepping: BacksteppingGains,
     },
+    /// A kind registered by the user ([`crate::scenario::registry::register_controller`]),
+    /// with its own keys in `[controller.custom]`.
+    #[cfg_attr(feature = "serde", serde(untagged))]
+    Registered(crate::scenario::KindTable),
 }
 
 impl Default for ControlLaw {
@@ -266,11 +270,29 @@ impl ControlLaw {
         }
     }
 
-    /// Which kind.
-    pub fn kind(&self) -> ControllerKind {
+    /// Which built-in kind (`None` for a registered one).
+    pub fn kind(&self) -> Option<ControllerKind> {
         match self {
-            ControlLaw::MpcHinf { .. } => ControllerKind::MpcHinf,
-            ControlLaw::Backstepping { .. } => ControllerKind::Backstepping,
+            ControlLaw::MpcHinf { .. } => Some(ControllerKind::MpcHinf),
+            ControlLaw::Backstepping { .. } => Some(ControllerKind::Backstepping),
+            ControlLaw::Registered(_) => None,
+        }
+    }
+
+    /// The kind word (`controller.kind`).
+    pub fn name(&self) -> &str {
+        match self {
+            ControlLaw::Registered(t) => &t.kind,
+            _ => self.kind().map_or("", ControllerKind::name),
+        }
+    }
+
+    /// The law of the kind word `kind` with its default tuning (a registered kind with no keys
+    /// of its own).
+    pub fn of_word(kind: &str) -> Self {
+        match ControllerKind::from_name(kind) {
+            Some(k) => Self::of(k),
+            None => ControlLaw::Registered(crate::scenario::KindTable::of(kind)),
         }
     }
 }
@@ -316,16 +338,27 @@ impl Default for ControllerConfig {
 }
 
 impl ControllerConfig {
-    /// Which cascade.
-    pub fn kind(&self) -> ControllerKind {
+    /// Which built-in law (`None` for a registered kind).
+    pub fn kind(&self) -> Option<ControllerKind> {
         self.law.kind()
+    }
+
+    /// The kind word (`controller.kind`).
+    pub fn name(&self) -> &str {
+        self.law.name()
     }
 
     /// Switches to the law of `kind` with its default tuning (a no-op if it is already that
     /// kind, so a tuning is kept).
     pub fn set_kind(&mut self, kind: ControllerKind) {
-        if self.kind() != kind {
-            self.law = ControlLaw::of(kind);
+        self.set_kind_word(kind.name());
+    }
+
+    /// Switches to the law of the kind word `kind` (built-in or registered) with its default
+    /// tuning; a no-op if it is already that kind.
+    pub fn set_kind_word(&mut self, kind: &str) {
+        if self.name() != kind {
+            self.law = ControlLaw::of_word(kind);
         }
     }
 
@@ -333,7 +366,7 @@ impl ControllerConfig {
     pub fn esspc(&self) -> Option<&EsspcTuning> {
         match &self.law {
             ControlLaw::MpcHinf { esspc, .. } => Some(esspc),
-            ControlLaw::Backstepping { .. } => None,
+            _ => None,
         }
     }
 
@@ -341,7 +374,7 @@ impl ControllerConfig {
     pub fn hinf(&self) -> Option<&HinfTuning> {
         match &self.law {
             ControlLaw::MpcHinf { hinf, .. } => Some(hinf),
-            ControlLaw::Backstepping { .. } => None,
+            _ => None,
         }
     }
 
@@ -349,7 +382,7 @@ impl ControllerConfig {
     pub fn backstepping(&self) -> Option<&BacksteppingGains> {
         match &self.law {
             ControlLaw::Backstepping { backstepping } => Some(backstepping),
-            ControlLaw::MpcHinf { .. } => None,
+            _ => None,
         }
     }
 

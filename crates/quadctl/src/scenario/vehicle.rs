@@ -17,9 +17,9 @@ use crate::model::allocation::{AllocationMode, Allocator};
 use crate::model::presets::VehiclePreset;
 use crate::model::rotor_geometry::{RotorGeometry, RotorLayout, ROTORS};
 use crate::model::rotors::{RotorParams, RotorPlant};
-use crate::model::{
-    ActuatorLimits, Plant, PlantKind, PlantModel, PlantParams, RotorVehicle, VehicleParams,
-};
+use crate::model::{ActuatorLimits, PlantParams, VehicleParams};
+use crate::plant::{IdealPlant, Plant, RotorVehicle};
+use crate::scenario::PlantKind;
 use nalgebra::Vector3;
 
 /// `[vehicle]`: the nominal (design) vehicle and its rotors. Every key is optional: a missing
@@ -473,13 +473,18 @@ impl PlantConfig {
         }
     }
 
-    /// The plant model of this table for the nominal `vehicle` table: the ideal plant with its
-    /// actuator, or the rotor plant with its allocation (from the nominal rotors, S27).
+    /// The plant of this table for the nominal `vehicle` table: the ideal plant with its
+    /// actuator, or the rotor plant with its allocation (from the nominal rotors, S27), whose
+    /// rotors start at the speeds that carry `start_thrust` \[N\].
     ///
     /// # Errors
     /// Any bad value of `[plant]` or `[vehicle]`, with its key; a rotor key of `[vehicle]` on
     /// an ideal plant.
-    pub fn build(&self, vehicle: &VehicleConfig) -> Result<PlantModel, ConfigError> {
+    pub fn build(
+        &self,
+        vehicle: &VehicleConfig,
+        start_thrust: f64,
+    ) -> Result<Box<dyn Plant>, ConfigError> {
         let body = self.params(&vehicle.params()?)?;
         match self.model {
             PlantModelConfig::Ideal { .. } => {
@@ -491,10 +496,7 @@ impl PlantConfig {
                         ),
                     ));
                 }
-                Ok(PlantModel::Ideal {
-                    plant: Plant::new(body),
-                    actuator: self.actuator()?,
-                })
+                Ok(Box::new(IdealPlant::new(body, self.actuator()?)))
             }
             PlantModelConfig::Rotors {
                 aero,
@@ -502,10 +504,11 @@ impl PlantConfig {
             } => {
                 let rotors = vehicle.rotor_params()?;
                 check::finite("plant.coefficient_scale", coefficient_scale)?;
-                Ok(PlantModel::Rotors(RotorVehicle {
-                    plant: RotorPlant::new(body, &rotors, coefficient_scale, aero)?,
-                    allocator: Allocator::from_rotors(&rotors, vehicle.allocation())?,
-                }))
+                Ok(Box::new(RotorVehicle::new(
+                    RotorPlant::new(body, &rotors, coefficient_scale, aero)?,
+                    Allocator::from_rotors(&rotors, vehicle.allocation())?,
+                    start_thrust,
+                )))
             }
         }
     }
@@ -647,29 +650,32 @@ mod tests {
             motor_tau_s: Some(0.01),
             ..VehicleConfig::default()
         };
-        let e = PlantConfig::default().build(&v).unwrap_err();
+        let e = PlantConfig::default().build(&v, 7.0).unwrap_err();
         assert_eq!(e.key, "vehicle.motor_tau_s");
         let rotors = PlantConfig {
             model: PlantModelConfig::rotors(),
             ..PlantConfig::default()
         };
-        assert!(rotors.build(&v).is_ok());
+        assert!(rotors.build(&v, 7.0).is_ok());
         v.motor_tau_s = Some(-0.01);
-        assert_eq!(rotors.build(&v).unwrap_err().key, "vehicle.motor_tau_s");
+        assert_eq!(
+            rotors.build(&v, 7.0).unwrap_err().key,
+            "vehicle.motor_tau_s"
+        );
         v.motor_tau_s = None;
         v.rotor_speed_min_rad_s = Some(1500.0);
         assert!(rotors
-            .build(&v)
+            .build(&v, 7.0)
             .unwrap_err()
             .key
             .starts_with("vehicle.rotor_speed"));
         v.rotor_speed_min_rad_s = None;
         v.k_d = Some(f64::NAN);
-        assert_eq!(rotors.build(&v).unwrap_err().key, "vehicle.k_d");
+        assert_eq!(rotors.build(&v, 7.0).unwrap_err().key, "vehicle.k_d");
         v.k_d = None;
         v.rotor_positions_m = Some([[0.2, 0.0, 0.0]; 4]);
         assert_eq!(
-            rotors.build(&v).unwrap_err().key,
+            rotors.build(&v, 7.0).unwrap_err().key,
             "vehicle.rotor_positions_m"
         );
         // Four rotors on a line: A is singular.
@@ -680,7 +686,7 @@ mod tests {
             [-0.2, 0.0, 0.0],
         ]);
         assert_eq!(
-            rotors.build(&v).unwrap_err().key,
+            rotors.build(&v, 7.0).unwrap_err().key,
             "vehicle.rotor_positions_m"
         );
     }

@@ -9,7 +9,7 @@
 
 use super::runner::{RunOutput, Simulation};
 use super::trace::{Trace, TraceRow};
-use crate::model::allocation::AllocationMode;
+use crate::plant::PlantColumns;
 use std::fmt;
 
 /// The columns of every trace: the normative ones (docs/simulation.md §3), in order, then ours.
@@ -99,13 +99,52 @@ impl TraceRow {
     }
 }
 
+/// How a group's values come out of a row.
+#[derive(Clone, Copy)]
+enum Fill {
+    /// From the whole row.
+    Row(fn(&TraceRow, &mut [f64])),
+    /// From the row's plant part ([`PlantColumns`]).
+    Plant(fn(&crate::plant::PlantRow, &mut [f64])),
+}
+
 /// A group of trace columns: their names and how a row fills them.
 #[derive(Clone, Copy)]
 pub struct ColumnGroup {
+    names: &'static [&'static str],
+    fill: Fill,
+}
+
+impl ColumnGroup {
+    /// Columns `names` filled from the whole row by `fill` (which gets `names.len()` entries).
+    pub const fn of_row(names: &'static [&'static str], fill: fn(&TraceRow, &mut [f64])) -> Self {
+        Self {
+            names,
+            fill: Fill::Row(fill),
+        }
+    }
+
+    /// A plant's own columns, filled from the row's plant part.
+    pub const fn of_plant(columns: PlantColumns) -> Self {
+        Self {
+            names: columns.names,
+            fill: Fill::Plant(columns.fill),
+        }
+    }
+
     /// The column names, in order.
-    pub names: &'static [&'static str],
-    /// Writes the row's values of this group into `out`, which has `names.len()` entries.
-    pub fill: fn(&TraceRow, &mut [f64]),
+    pub fn names(&self) -> &'static [&'static str] {
+        self.names
+    }
+
+    /// Writes the row's values of this group into `out` (`names().len()` entries).
+    #[inline]
+    pub fn fill(&self, row: &TraceRow, out: &mut [f64]) {
+        match self.fill {
+            Fill::Row(f) => f(row, out),
+            Fill::Plant(f) => f(&row.rotors, out),
+        }
+    }
 }
 
 impl fmt::Debug for ColumnGroup {
@@ -124,41 +163,9 @@ impl PartialEq for ColumnGroup {
 }
 
 /// The group every trace has: [`TRACE_COLUMNS`], filled by [`TraceRow::values`].
-pub const BASE_COLUMNS: ColumnGroup = ColumnGroup {
-    names: &TRACE_COLUMNS,
-    fill: |row, out| out.copy_from_slice(&row.values()),
-};
-
-/// The columns a rotor-plant run adds after [`TRACE_COLUMNS`] (docs/vehicle.md §7): Ω_i at t_k,
-/// the rotor-speed commands and the wind held over the step.
-pub const ROTOR_COLUMNS: [&str; 11] = [
-    "omega_1_rad_s",
-    "omega_2_rad_s",
-    "omega_3_rad_s",
-    "omega_4_rad_s",
-    "omega_cmd_1_rad_s",
-    "omega_cmd_2_rad_s",
-    "omega_cmd_3_rad_s",
-    "omega_cmd_4_rad_s",
-    "wind_x_m_s",
-    "wind_y_m_s",
-    "wind_z_m_s",
-];
-
-/// The group of [`ROTOR_COLUMNS`].
-pub const ROTOR_GROUP: ColumnGroup = ColumnGroup {
-    names: &ROTOR_COLUMNS,
-    fill: |row, out| {
-        let (w, c, v) = (
-            &row.rotors.speeds,
-            &row.rotors.speed_commands,
-            &row.rotors.wind,
-        );
-        out.copy_from_slice(&[
-            w[0], w[1], w[2], w[3], c[0], c[1], c[2], c[3], v.x, v.y, v.z,
-        ]);
-    },
-};
+pub const BASE_COLUMNS: ColumnGroup = ColumnGroup::of_row(&TRACE_COLUMNS, |row, out| {
+    out.copy_from_slice(&row.values())
+});
 
 /// The columns of one run's trace: its groups, in order.
 #[derive(Debug, Clone, PartialEq)]
@@ -217,7 +224,7 @@ impl TraceColumns {
             let n = g.names.len().min(rest.len());
             let (head, tail) = rest.split_at_mut(n);
             if n == g.names.len() {
-                (g.fill)(row, head);
+                g.fill(row, head);
             }
             rest = tail;
         }
@@ -238,30 +245,21 @@ impl Trace {
     }
 }
 
-impl TraceColumns {
-    /// The columns of a trace on the plant that `allocation` names ([`RunOutput::allocation`]):
-    /// [`BASE_COLUMNS`], then [`ROTOR_GROUP`] on the rotor plant (`Some`).
-    pub fn for_plant(allocation: Option<AllocationMode>) -> Self {
-        match allocation {
-            None => TraceColumns::default(),
-            Some(_) => TraceColumns::new(&[BASE_COLUMNS, ROTOR_GROUP]),
-        }
-    }
-}
-
 impl RunOutput {
-    /// The columns of this run's trace: [`BASE_COLUMNS`], then [`ROTOR_GROUP`] when it flew the
-    /// rotor plant.
+    /// The columns of this run's trace: [`BASE_COLUMNS`], then the plant's own.
     pub fn trace_columns(&self) -> TraceColumns {
-        TraceColumns::for_plant(self.allocation)
+        self.columns.clone()
     }
 }
 
 impl Simulation {
     /// The columns its trace will have ([`RunOutput::trace_columns`] of its run), known before
-    /// it runs.
+    /// it runs: [`BASE_COLUMNS`], then the plant's own ([`crate::plant::Plant::columns`]).
     pub fn trace_columns(&self) -> TraceColumns {
-        TraceColumns::for_plant(self.allocation())
+        match self.plant.columns() {
+            None => TraceColumns::default(),
+            Some(c) => TraceColumns::new(&[BASE_COLUMNS, ColumnGroup::of_plant(c)]),
+        }
     }
 }
 
@@ -328,10 +326,9 @@ mod tests {
 
     #[test]
     fn groups_append_in_order() {
-        const EXTRA: ColumnGroup = ColumnGroup {
-            names: &["a", "b"],
-            fill: |row, out| out.copy_from_slice(&[row.t * 2.0, row.thrust]),
-        };
+        const EXTRA: ColumnGroup = ColumnGroup::of_row(&["a", "b"], |row, out| {
+            out.copy_from_slice(&[row.t * 2.0, row.thrust])
+        });
         let columns = TraceColumns::new(&[BASE_COLUMNS, EXTRA]);
         assert_eq!(columns.len(), 38);
         let names: Vec<_> = columns.names().collect();

@@ -1,73 +1,66 @@
-//! The multi-rate loop of docs/simulation.md. One plant step k (t_k = k h), k = 0 … N − 1:
+//! The multi-rate loop of docs/simulation.md, over the stages of the open core
+//! (docs/extending.md): a [`Plant`], a [`Sensors`] stage, a [`Controller`] and a [`Path`]. One
+//! plant step k (t_k = k h), k = 0 … N − 1:
 //!
-//! 1. measure p, v, η (from q), η̇ = W⁻¹ ω;
-//! 2. if k is a multiple of Δt/h: the position controller, with the path at t_k → U1, ηc;
-//! 3. if k is a multiple of h_att/h: the attitude controller with the filter's state at t_k,
-//!    then the filter advances (S20) → τηa;
-//! 4. a controller error stops the run `controller_error` at t_k, a non-finite command
-//!    `non_finite`; otherwise the actuator (S9) maps and clamps it — on the rotor plant the
-//!    allocation (S27) turns it into rotor-speed commands —, held until the next update;
-//! 5. RK4 from t_k to t_k+1 with the disturbances and the wind (S28) held at their value at t_k;
-//!    q renormalised;
-//! 6. the validity check (S11) on the new state; on failure the run stops at t_k+1.
+//! 1. the sensors measure the plant's state (with the actuator feedback of the last step);
+//! 2. if k is a multiple of the controller's period: the controller, with the reference at
+//!    t_k → an [`Actuation`], which the plant takes (clamps or allocates) and holds until the
+//!    next update;
+//! 3. a controller error stops the run `controller_error` at t_k, a non-finite command
+//!    `non_finite`;
+//! 4. the plant steps from t_k to t_k+1 with the disturbances and the wind (S28) held at their
+//!    value at t_k;
+//! 5. the validity check (S11) on the new true state; on failure the run stops at t_k+1.
 //!
 //! Nothing is allocated inside the loop: the trace and the timing buffers are reserved before it
 //! (only a divergence formats its one-line explanation).
 
+use super::columns::TraceColumns;
 use super::sink::RowSink;
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
-use super::trace::{RotorRow, Trace, TraceRow};
-use crate::control::esspc::QpStats;
-use crate::control::{AttitudeReference, Controller, PositionCommand};
+use super::trace::{Trace, TraceRow};
+use crate::control::{ControlRecord, Controller};
 use crate::error::ControlError;
-use crate::model::allocation::AllocationMode;
 use crate::model::kinematics::wrap_angle;
-use crate::model::{
-    Actuation, AppliedInput, Disturbances, Measurement, PlantModel, PlantState, VehicleState,
-};
-use crate::path::{Path, PathSample};
+use crate::model::{Disturbances, PlantState};
+use crate::path::Path;
+use crate::plant::{Environment, Plant, PlantDiagnostics};
+use crate::sensors::Sensors;
+use crate::signals::{Actuation, ActuatorFeedback, Diagnostics, Measurement, Reference, TrueState};
 use crate::wind::WindField;
-use nalgebra::{Vector3, Vector4};
+use nalgebra::Vector3;
 use std::time::Instant;
 
-/// Every position update is timed, and every n-th attitude update: two clock reads cost
-/// ≈ 50 ns, a tenth of a whole plant step, so timing all 40 000 inner updates of a circle run
-/// would slow it by ~12 %; one in 8 still gives 5 000 samples for the median and p99 of
-/// docs/metrics.md.
+/// Every n-th controller update is timed: two clock reads cost ≈ 50 ns, a tenth of a whole
+/// plant step, so timing all 40 000 updates of a circle run would slow it by ~12 %; one in 8
+/// still gives 5 000 samples for the median and p99 of docs/metrics.md.
 pub const ATTITUDE_TIMING_EVERY: u64 = 8;
 
-/// Everything a run needs, built from a scenario or by hand.
+/// Everything a run needs: the stages and their clock. Made by [`crate::sim::SimulationBuilder`]
+/// (or `Scenario::build`), which checks that the stages fit together.
 #[derive(Debug)]
 pub struct Simulation {
-    /// Rates and duration.
-    pub timing: Timing,
-    /// The plant: ideal (S7–S9) or rotor-level (S24–S27).
-    pub plant: PlantModel,
-    /// Disturbances (S10).
-    pub disturbances: Disturbances,
-    /// The wind (S28–S29), sampled once per plant step (only the rotor plant feels it).
-    pub wind: WindField,
-    /// The reference path.
-    pub path: Box<dyn Path>,
-    /// The controller (any [`Controller`]; the scenario builds a [`crate::control::Cascade`]).
-    pub controller: Box<dyn Controller>,
-    /// The initial plant state (on the rotor plant with its rotor speeds, see
-    /// [`PlantModel::initial_state`]; a [`PlantState`] converts with zero rotor speeds).
-    pub initial: VehicleState,
-    /// The validity set (S11).
-    pub limits: ValidityLimits,
-    /// Measure the wall time of the controller updates (docs/metrics.md "control time"): every
-    /// position update and every [`ATTITUDE_TIMING_EVERY`]-th attitude update.
-    pub measure_control_time: bool,
+    pub(super) timing: Timing,
+    pub(super) plant: Box<dyn Plant>,
+    pub(super) sensors: Box<dyn Sensors>,
+    pub(super) controller: Box<dyn Controller>,
+    pub(super) path: Box<dyn Path>,
+    pub(super) disturbances: Disturbances,
+    pub(super) wind: WindField,
+    pub(super) initial: PlantState,
+    pub(super) limits: ValidityLimits,
+    /// The controller's period in plant steps (≥ 1).
+    pub(super) control_every: u64,
+    pub(super) measure_control_time: bool,
 }
 
-/// Wall times of the controller updates [µs].
+/// Wall times of the controller updates [µs], one update in [`ATTITUDE_TIMING_EVERY`].
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct ControlTimes {
-    /// One entry per position update.
+    /// Timed updates that ran the outer (position) loop (the cascade: position and attitude).
     pub position_us: Vec<f64>,
-    /// One entry per timed attitude update (every [`ATTITUDE_TIMING_EVERY`]-th).
+    /// Timed updates that ran the inner loop only.
     pub attitude_us: Vec<f64>,
 }
 
@@ -82,14 +75,17 @@ pub struct RunOutput {
     pub control_times: ControlTimes,
     /// The rates the run used.
     pub timing: Timing,
-    /// The controller's QP statistics (S30)–(S32), `None` unless it solves QPs
-    /// ([`crate::control::Controller::qp_stats`]).
-    pub qp_stats: Option<QpStats>,
-    /// The allocation mode when the run flew the rotor plant (`None` on the ideal plant).
-    pub allocation: Option<AllocationMode>,
+    /// The columns of its trace.
+    pub columns: TraceColumns,
+    /// The controller's own statistics ([`Controller::diagnostics`]; the E-SSPC's QP
+    /// statistics, S30–S32, are a [`crate::control::esspc::QpStats`]).
+    pub controller: Diagnostics,
+    /// The plant's own statistics ([`Plant::diagnostics`]).
+    pub plant: PlantDiagnostics,
 }
 
-/// How a run without a kept trace ended ([`Simulation::run_with`]).
+/// How a run without a kept trace ended ([`Simulation::run_with`]): a [`RunOutput`] without
+/// its rows.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunEnd {
     /// How it ended.
@@ -98,10 +94,12 @@ pub struct RunEnd {
     pub control_times: ControlTimes,
     /// The rates the run used.
     pub timing: Timing,
-    /// The controller's QP statistics, as [`RunOutput::qp_stats`].
-    pub qp_stats: Option<QpStats>,
-    /// The rotor plant's allocation mode, as [`RunOutput::allocation`].
-    pub allocation: Option<AllocationMode>,
+    /// The columns of its trace.
+    pub columns: TraceColumns,
+    /// The controller's own statistics.
+    pub controller: Diagnostics,
+    /// The plant's own statistics.
+    pub plant: PlantDiagnostics,
 }
 
 impl RunOutput {
@@ -112,19 +110,20 @@ impl RunOutput {
             termination: end.termination,
             control_times: end.control_times,
             timing: end.timing,
-            qp_stats: end.qp_stats,
-            allocation: end.allocation,
+            columns: end.columns,
+            controller: end.controller,
+            plant: end.plant,
         }
     }
 }
 
-/// The commands in force.
+/// What the rows show between updates.
 #[derive(Clone, Copy)]
 struct Held {
-    position: PositionCommand,
-    torque: Vector3<f64>,
-    reference: AttitudeReference,
-    actuation: Actuation,
+    /// The controller's trace values in force.
+    record: ControlRecord,
+    /// What the plant applies.
+    feedback: ActuatorFeedback,
     /// The wind held over the step [m/s, inertial].
     wind: Vector3<f64>,
 }
@@ -145,15 +144,6 @@ impl Simulation {
         RunOutput::new(trace, end)
     }
 
-    /// The rotor plant's allocation mode (`None` on the ideal plant): what a
-    /// [`crate::metrics::MetricsAccumulator`] of this run needs to know.
-    pub fn allocation(&self) -> Option<AllocationMode> {
-        match &self.plant {
-            PlantModel::Ideal { .. } => None,
-            PlantModel::Rotors(r) => Some(r.allocator.mode()),
-        }
-    }
-
     /// Runs the scenario as [`Simulation::run`] does, handing each row to `sink` as it is
     /// produced instead of keeping a trace (rows k = 0 … N, or up to the first bad row): with
     /// a [`crate::metrics::MetricsAccumulator`] as the sink a run holds no trace at all. The
@@ -162,137 +152,98 @@ impl Simulation {
         let timing = self.timing;
         let h = timing.plant_step();
         let n = timing.steps;
+        let every = self.control_every;
         let mut times = ControlTimes::default();
         if self.measure_control_time {
-            times
-                .position_us
-                .reserve(((n / timing.position_every) + 1) as usize);
-            times
-                .attitude_us
-                .reserve(((n / timing.attitude_every) + 1) as usize);
+            let timed = (n / every / ATTITUDE_TIMING_EVERY + 1) as usize;
+            times.position_us.reserve(timed);
+            times.attitude_us.reserve(timed);
         }
 
-        let mut state = self.initial;
+        self.plant.reset(&self.initial);
+        self.sensors.reset();
         self.wind.reset();
-        // The measurement of the current state, computed once per step (it also serves the
-        // validity check of the step before).
-        let (mut m, mut trig) = state.body.measure_with_trig();
-        self.controller.reset(&m.eta);
         let mut held = Held {
-            position: PositionCommand {
-                thrust: 0.0,
-                attitude: m.eta,
-                thrust_limited: false,
-                tilt_limited: false,
-            },
-            torque: Vector3::zeros(),
-            reference: self.controller.attitude_reference(),
-            actuation: Actuation {
-                applied: AppliedInput::zero(),
-                rotor_speed_commands: Vector4::zeros(),
-                rotor_saturated: false,
-                yaw_dropped: false,
-            },
+            record: ControlRecord::at_rest(Vector3::zeros()),
+            feedback: ActuatorFeedback::default(),
             wind: Vector3::zeros(),
         };
-        let mut sample = self.path.sample(0.0);
-        if let Some((reason, detail)) = self.check(&state, &m, &sample) {
-            sink.push(&row(0, 0.0, &state, m.eta, &sample, &held, false));
+        // The exact measurement of the current state, computed once per step (it also serves
+        // the validity check of the step before).
+        let mut exact = Measurement::exact(0.0, self.plant.state(), held.feedback);
+        let mut m = self.sensors.measure(0.0, self.plant.state(), &exact);
+        self.controller.reset(&m);
+        held.record = self.controller.record();
+        let mut reference = self.path.sample(0.0);
+        let mut actuation = Actuation::nan();
+        if let Some((reason, detail)) = self.check(self.plant.state(), &exact, &reference) {
+            sink.push(&self.row(0, 0.0, &exact, &reference, &held, false));
             return self.finish(times, diverged(reason, 0.0, detail));
         }
 
         for k in 0..n {
             let t = timing.time(k);
-            let position_update = k % timing.position_every == 0;
+            let update = k % every == 0;
             let mut failure: Option<ControlError> = None;
-            if position_update {
-                let start = self.measure_control_time.then(Instant::now);
-                match self.controller.position_update(&m, &sample) {
-                    Ok(c) => held.position = c,
-                    Err(e) => {
-                        held.position.thrust = f64::NAN;
-                        held.position.attitude = Vector3::repeat(f64::NAN);
-                        failure = Some(e);
-                    }
-                }
-                if let Some(s) = start {
-                    times.position_us.push(s.elapsed().as_secs_f64() * 1e6);
-                }
-            }
-            let attitude_update = k % timing.attitude_every == 0;
-            if failure.is_none() && attitude_update {
-                let timed = self.measure_control_time
-                    && (k / timing.attitude_every).is_multiple_of(ATTITUDE_TIMING_EVERY);
+            if update {
+                let timed =
+                    self.measure_control_time && (k / every).is_multiple_of(ATTITUDE_TIMING_EVERY);
                 let start = timed.then(Instant::now);
-                let (reference, result) = self.controller.attitude_update(
-                    &m,
-                    &held.position.attitude,
-                    held.actuation.applied.saturation.torque,
-                );
-                held.reference = reference;
-                match result {
-                    Ok(tau) => held.torque = tau,
+                match self.controller.update(t, &m, &reference) {
+                    Ok(a) => actuation = a,
                     Err(e) => {
-                        held.torque = Vector3::repeat(f64::NAN);
+                        actuation = Actuation::nan();
                         failure = Some(e);
                     }
                 }
+                held.record = self.controller.record();
                 if let Some(s) = start {
-                    times.attitude_us.push(s.elapsed().as_secs_f64() * 1e6);
+                    let us = s.elapsed().as_secs_f64() * 1e6;
+                    if held.record.outer_update {
+                        times.position_us.push(us);
+                    } else {
+                        times.attitude_us.push(us);
+                    }
                 }
+                held.feedback = self.plant.command(&actuation);
             }
-            // Step 4: the commands must be finite before they reach the actuator.
-            let finite = held.position.thrust.is_finite()
-                && held.position.attitude.iter().all(|v| v.is_finite())
-                && held.torque.iter().all(|v| v.is_finite());
-            // (S9): mapped with the W of this step's η and clamped at an inner update, then held
-            // (zero-order hold) until the next one. Every position update is also an inner
-            // update (Δt is a multiple of h_att), so a new U1 is applied at once.
-            if attitude_update || failure.is_some() {
-                held.actuation = self
-                    .plant
-                    .actuate(&trig, held.position.thrust, &held.torque);
-            }
+            // The command must be finite before the plant steps with it.
+            let finite = actuation.is_finite();
             held.wind = self.wind.sample(k, t);
-            sink.push(&row(k, t, &state, m.eta, &sample, &held, position_update));
+            sink.push(&self.row(k, t, &exact, &reference, &held, update));
             if let Some(cause) = failure {
                 return self.finish(times, Termination::ControllerError { t, cause });
             }
             if !finite {
+                let r = &held.record;
                 let detail = format!(
                     "non-finite command (U1 = {}, ηc = {:?}, τηa = {:?})",
-                    held.position.thrust,
-                    held.position.attitude.as_slice(),
-                    held.torque.as_slice()
+                    r.thrust_cmd,
+                    r.attitude_cmd.as_slice(),
+                    r.torque_cmd.as_slice()
                 );
                 return self.finish(times, diverged(DivergenceReason::NonFinite, t, detail));
             }
 
-            let wrench = self.disturbances.wrench(k, t);
-            state = self
-                .plant
-                .step(&state, &held.actuation, &held.wind, &wrench, h);
+            let environment = Environment {
+                wind: held.wind,
+                disturbance: self.disturbances.wrench(k, t),
+            };
+            self.plant.step(&environment, h);
             let t_next = timing.time(k + 1);
-            sample = self.path.sample(t_next);
-            (m, trig) = state.body.measure_with_trig();
-            if let Some((reason, detail)) = self.check(&state, &m, &sample) {
-                held.reference = self.controller.attitude_reference();
-                sink.push(&row(k + 1, t_next, &state, m.eta, &sample, &held, false));
+            reference = self.path.sample(t_next);
+            exact = Measurement::exact(t_next, self.plant.state(), held.feedback);
+            if let Some((reason, detail)) = self.check(self.plant.state(), &exact, &reference) {
+                held.record = self.controller.record_between();
+                sink.push(&self.row(k + 1, t_next, &exact, &reference, &held, false));
                 return self.finish(times, diverged(reason, t_next, detail));
             }
+            m = self.sensors.measure(t_next, self.plant.state(), &exact);
         }
-        // Row N: the final state, the path at T, the filter's state as advanced by step N − 1,
-        // the commands held from step N − 1; no controller runs at T.
-        held.reference = self.controller.attitude_reference();
-        sink.push(&row(
-            n,
-            timing.time(n),
-            &state,
-            m.eta,
-            &sample,
-            &held,
-            false,
-        ));
+        // Row N: the final state, the reference at T, the controller's state as advanced by
+        // step N − 1, the commands held from step N − 1; no controller runs at T.
+        held.record = self.controller.record_between();
+        sink.push(&self.row(n, timing.time(n), &exact, &reference, &held, false));
         self.finish(times, Termination::Completed)
     }
 
@@ -301,17 +252,62 @@ impl Simulation {
             termination,
             control_times,
             timing: self.timing,
-            qp_stats: self.controller.qp_stats(),
-            allocation: self.allocation(),
+            columns: self.trace_columns(),
+            controller: self.controller.diagnostics(),
+            plant: self.plant.diagnostics(),
+        }
+    }
+
+    /// Row k: the true state at t_k (`exact`), the reference at t_k and what is held;
+    /// `update`: the controller ran at this row.
+    #[inline]
+    fn row(
+        &self,
+        k: u64,
+        t: f64,
+        exact: &Measurement,
+        reference: &Reference,
+        held: &Held,
+        update: bool,
+    ) -> TraceRow {
+        // Logged ψ references are wrapped to (−π, π] (docs/simulation.md).
+        let r = &held.record;
+        let mut eta_ref = r.attitude_ref;
+        eta_ref[2] = wrap_angle(eta_ref[2]);
+        let mut eta_cmd = r.attitude_cmd;
+        eta_cmd[2] = wrap_angle(eta_cmd[2]);
+        let position_update = update && r.outer_update;
+        let mut plant = self.plant.row();
+        plant.wind = held.wind;
+        TraceRow {
+            step: k,
+            t,
+            position: exact.position,
+            velocity: exact.velocity,
+            eta: exact.eta,
+            body_rate: exact.body_rate,
+            position_ref: reference.position,
+            velocity_ref: reference.velocity,
+            eta_ref,
+            thrust_cmd: r.thrust_cmd,
+            torque_cmd: r.torque_cmd,
+            thrust: held.feedback.thrust,
+            torque_body: held.feedback.torque_body,
+            eta_cmd,
+            actuator_saturated: held.feedback.any(),
+            position_update,
+            thrust_limited: position_update && r.thrust_limited,
+            tilt_limited: position_update && r.tilt_limited,
+            rotors: plant,
         }
     }
 
     /// (S11): finite, |φ|, |θ| < π/2 − 0.05, ‖p − p_ref‖ ≤ the limit.
     fn check(
         &self,
-        state: &VehicleState,
+        state: &TrueState,
         m: &Measurement,
-        sample: &PathSample,
+        sample: &Reference,
     ) -> Option<(DivergenceReason, String)> {
         if !state.is_finite() {
             return Some((
@@ -363,49 +359,4 @@ impl Simulation {
 
 fn diverged(reason: DivergenceReason, t: f64, detail: String) -> Termination {
     Termination::Diverged { reason, t, detail }
-}
-
-fn row(
-    k: u64,
-    t: f64,
-    state: &VehicleState,
-    eta: Vector3<f64>,
-    sample: &PathSample,
-    held: &Held,
-    position_update: bool,
-) -> TraceRow {
-    // Logged ψ references are wrapped to (−π, π] (docs/simulation.md).
-    let mut eta_ref = held.reference.eta;
-    eta_ref[2] = wrap_angle(eta_ref[2]);
-    let mut eta_cmd = held.position.attitude;
-    eta_cmd[2] = wrap_angle(eta_cmd[2]);
-    let body: &PlantState = &state.body;
-    let a = &held.actuation;
-    TraceRow {
-        step: k,
-        t,
-        position: body.position,
-        velocity: body.velocity,
-        eta,
-        body_rate: body.body_rate,
-        position_ref: sample.position,
-        velocity_ref: sample.velocity,
-        eta_ref,
-        thrust_cmd: held.position.thrust,
-        torque_cmd: held.torque,
-        thrust: a.applied.thrust,
-        torque_body: a.applied.torque_body,
-        eta_cmd,
-        actuator_saturated: a.applied.saturation.any(),
-        position_update,
-        thrust_limited: position_update && held.position.thrust_limited,
-        tilt_limited: position_update && held.position.tilt_limited,
-        rotors: RotorRow {
-            speeds: state.rotor_speeds,
-            speed_commands: a.rotor_speed_commands,
-            wind: held.wind,
-            saturated: a.rotor_saturated,
-            yaw_dropped: a.yaw_dropped,
-        },
-    }
 }

@@ -19,6 +19,14 @@ impl RowSink for Vec<TraceRow> {
     }
 }
 
+/// A sink lent to another.
+impl<S: RowSink + ?Sized> RowSink for &mut S {
+    #[inline]
+    fn push(&mut self, row: &TraceRow) {
+        (**self).push(row);
+    }
+}
+
 /// Both sinks get every row.
 impl<A: RowSink, B: RowSink> RowSink for (A, B) {
     fn push(&mut self, row: &TraceRow) {

@@ -238,10 +238,8 @@ mod tests {
 
     #[test]
     fn the_table_holds_the_logged_rows_across_blocks_bit_for_bit() {
-        const EXTRA: ColumnGroup = ColumnGroup {
-            names: &["t_twice"],
-            fill: |row, out| out[0] = 2.0 * row.t,
-        };
+        const EXTRA: ColumnGroup =
+            ColumnGroup::of_row(&["t_twice"], |row, out| out[0] = 2.0 * row.t);
         // 600 steps: more than two blocks of rows, with a partial last block; steps that are
         // and are not a multiple of `every` (the last row pending, then written).
         let trace = trace(600);

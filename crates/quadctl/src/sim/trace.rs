@@ -1,22 +1,8 @@
 //! The trace of a run (docs/simulation.md §3): row k holds the state measured at t_k, the
 //! path at t_k, and the commands in force over [t_k, t_k+1).
 
-use nalgebra::{Vector3, Vector4};
-
-/// The rotor plant's part of a row (docs/vehicle.md §7); zero on the ideal plant.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct RotorRow {
-    /// Rotor speeds Ω_i at t_k [rad/s].
-    pub speeds: Vector4<f64>,
-    /// Rotor-speed commands Ω_cmd,i held over the step [rad/s].
-    pub speed_commands: Vector4<f64>,
-    /// Wind w held over the step [m/s, inertial] (S28).
-    pub wind: Vector3<f64>,
-    /// Some rotor thrust of the request was out of range at the last inner update (S27).
-    pub saturated: bool,
-    /// `prioritized` gave up yaw torque at the last inner update.
-    pub yaw_dropped: bool,
-}
+use crate::plant::PlantRow;
+use nalgebra::Vector3;
 
 /// One row of the trace.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -57,8 +43,8 @@ pub struct TraceRow {
     pub thrust_limited: bool,
     /// At this row's position update the controller scaled ū to the tilt limit.
     pub tilt_limited: bool,
-    /// Rotor speeds, their commands and the wind (rotor plant; zero on the ideal plant).
-    pub rotors: RotorRow,
+    /// The plant's part: rotor speeds, their commands and the wind (zero on the ideal plant).
+    pub rotors: PlantRow,
 }
 
 impl TraceRow {
@@ -145,7 +131,7 @@ mod tests {
             position_update: false,
             thrust_limited: false,
             tilt_limited: false,
-            rotors: RotorRow::default(),
+            rotors: PlantRow::default(),
         }
     }
 

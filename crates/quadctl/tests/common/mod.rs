@@ -3,9 +3,8 @@
 #![allow(dead_code)]
 
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
-use quadctl::model::Measurement;
-use quadctl::path::PathSample;
 use quadctl::scenario::Scenario;
+use quadctl::signals::{Measurement, Reference};
 use serde_json::Value;
 
 /// The built-in scenario `scenarios/<name>.toml` (the same files the CLI embeds).
@@ -79,21 +78,20 @@ pub fn max_rel_diff<'a>(
 
 /// A measurement near the start of the circle (slightly tilted, moving).
 pub fn measurement() -> Measurement {
-    Measurement {
-        position: Vector3::new(0.1, 0.45, 0.9),
-        velocity: Vector3::new(0.05, -0.1, 0.2),
-        eta: Vector3::new(0.05, -0.08, 0.4),
-        eta_dot: Vector3::new(0.1, 0.2, -0.05),
-    }
+    Measurement::from_euler(
+        Vector3::new(0.1, 0.45, 0.9),
+        Vector3::new(0.05, -0.1, 0.2),
+        Vector3::new(0.05, -0.08, 0.4),
+        Vector3::new(0.1, 0.2, -0.05),
+    )
 }
 
 /// A path sample of the circle near t = 0.
-pub fn sample() -> PathSample {
-    PathSample {
-        position: Vector3::new(0.5, 0.0, 1.0),
+pub fn sample() -> Reference {
+    Reference {
         velocity: Vector3::new(0.0, 0.078, 0.0),
         acceleration: Vector3::new(-0.012, 0.0, 0.049),
-        yaw: 0.0,
+        ..Reference::hold(Vector3::new(0.5, 0.0, 1.0), 0.0)
     }
 }
 

@@ -33,8 +33,8 @@ use super::inversion::position_command;
 use super::reference::{reference_inputs, ReferenceThrust};
 use super::{check_position_inputs, CommandLimits, PositionCommand, PositionController};
 use crate::error::{check, ConfigError, ControlError, ParamError};
-use crate::model::{Measurement, VehicleParams};
-use crate::path::PathSample;
+use crate::model::VehicleParams;
+use crate::signals::{Measurement, Reference};
 use nalgebra::{Vector2, Vector3};
 
 const NAME: &str = "E-SSPC position";
@@ -355,8 +355,12 @@ impl Esspc {
 }
 
 impl PositionController for Esspc {
-    fn qp_stats(&self) -> Option<QpStats> {
-        Esspc::qp_stats(self)
+    /// The QP statistics of both loops ([`QpStats`]) with `constraints = "qp"`.
+    fn diagnostics(&self) -> crate::signals::Diagnostics {
+        match self.qp_stats() {
+            Some(stats) => crate::signals::Diagnostics::of(stats),
+            None => crate::signals::Diagnostics::none(),
+        }
     }
 
     fn reset(&mut self) {
@@ -366,7 +370,7 @@ impl PositionController for Esspc {
         }
     }
 
-    fn update(&mut self, m: &Measurement, r: &PathSample) -> Result<PositionCommand, ControlError> {
+    fn update(&mut self, m: &Measurement, r: &Reference) -> Result<PositionCommand, ControlError> {
         check_position_inputs(NAME, m, r)?;
         let refs = reference_inputs(r, &self.vehicle, self.reference_thrust);
         let e = m.position - r.position;

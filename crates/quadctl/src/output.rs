@@ -1,12 +1,13 @@
-//! The two JSON files of a run (docs/cli.md), as the command line writes them and Python's
-//! `Run.metrics` and `Run.timing` hold them:
+//! The output layer: the two JSON files of a run (docs/cli.md), as the command line writes them
+//! and Python's `Run.metrics` and `Run.timing` hold them (file formats sit above the numerics):
 //! - `metrics.json` ([`MetricsFile`]): the scenario's name, the controller, how the run ended
 //!   and every index of [`Metrics`]; a function of the run alone (a rerun gives the same bytes);
 //! - `timing.json` ([`TimingFile`]): the measured control times, which differ between runs.
 
-use super::{ControlTime, Metrics};
 use crate::control::esspc::{QpMetrics, QpSolveTimes, QpStats};
+use crate::metrics::{ControlTime, Metrics};
 use crate::scenario::Scenario;
+use crate::signals::Diagnostics;
 use crate::sim::{RunOutput, Termination};
 use serde::Serialize;
 
@@ -75,16 +76,17 @@ impl<'a> MetricsFile<'a> {
     pub fn new(scenario: &'a Scenario, termination: &Termination, metrics: &'a Metrics) -> Self {
         Self {
             scenario: &scenario.name,
-            controller: scenario.controller.kind().name(),
+            controller: scenario.controller.name(),
             termination: termination.into(),
             metrics,
             qp: None,
         }
     }
 
-    /// The same file with the run's QP statistics, if it solved QPs.
-    pub fn with_qp(mut self, qp: Option<&QpStats>) -> Self {
-        self.qp = qp.map(QpStats::metrics);
+    /// The same file with the controller's statistics of the run that the file holds (the
+    /// E-SSPC's QP statistics, if it solved QPs).
+    pub fn with_controller(mut self, diagnostics: &Diagnostics) -> Self {
+        self.qp = diagnostics.get::<QpStats>().map(QpStats::metrics);
         self
     }
 
@@ -98,12 +100,12 @@ impl<'a> MetricsFile<'a> {
     }
 }
 
-/// How many updates of each loop were timed.
+/// How many controller updates were timed (every [`crate::sim::ATTITUDE_TIMING_EVERY`]-th).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 pub struct TimedUpdates {
-    /// Position-loop updates timed (every one).
+    /// Timed updates that ran the outer (position) loop.
     pub position: usize,
-    /// Attitude-loop updates timed (every [`crate::sim::ATTITUDE_TIMING_EVERY`]-th).
+    /// Timed updates that ran the inner loop only.
     pub attitude: usize,
 }
 
@@ -124,18 +126,18 @@ pub struct TimingFile<'a> {
 }
 
 impl<'a> TimingFile<'a> {
-    /// The file of `run` of `scenario`, whose control times [`super::control_time`] gave
+    /// The file of `run` of `scenario`, whose control times [`crate::metrics::control_time`] gave
     /// `times`.
     pub fn new(scenario: &'a Scenario, run: &RunOutput, times: &'a ControlTime) -> Self {
         Self {
             scenario: &scenario.name,
-            controller: scenario.controller.kind().name(),
+            controller: scenario.controller.name(),
             control_time_us: times,
             timed_updates: TimedUpdates {
                 position: run.control_times.position_us.len(),
                 attitude: run.control_times.attitude_us.len(),
             },
-            qp_solve_time_us: run.qp_stats.as_ref().map(QpStats::solve_times),
+            qp_solve_time_us: run.controller.get::<QpStats>().map(QpStats::solve_times),
         }
     }
 
@@ -154,7 +156,7 @@ mod tests {
     use crate::sim::DivergenceReason;
 
     fn circle() -> Scenario {
-        toml::from_str(include_str!("../../../../scenarios/circle.toml")).unwrap()
+        toml::from_str(include_str!("../../../scenarios/circle.toml")).unwrap()
     }
 
     #[test]

@@ -1,0 +1,33 @@
+//! What the controller gets to know (docs/extending.md §4): a [`Sensors`] stage turns the
+//! plant's [`TrueState`] into the [`Measurement`] the controller reads. `ideal` ([`Ideal`]) is
+//! the identity: the controller sees the true state at the current step, bit for bit.
+
+use crate::signals::{Measurement, TrueState};
+
+/// A sensing (and estimation) stage, called once per plant step.
+pub trait Sensors: Send + std::fmt::Debug {
+    /// The `sensors.kind` word of this stage.
+    fn kind(&self) -> &'static str;
+
+    /// Forgets everything measured so far (before a run).
+    fn reset(&mut self) {}
+
+    /// The measurement at `t` \[s\] of `state`; `exact` is that state as ideal sensors report
+    /// it (with the actuator feedback of the last plant step), for a model to start from.
+    fn measure(&mut self, t: f64, state: &TrueState, exact: &Measurement) -> Measurement;
+}
+
+/// `sensors.kind = "ideal"`: the exact measurement.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Ideal;
+
+impl Sensors for Ideal {
+    fn kind(&self) -> &'static str {
+        "ideal"
+    }
+
+    #[inline]
+    fn measure(&mut self, _t: f64, _state: &TrueState, exact: &Measurement) -> Measurement {
+        *exact
+    }
+}

@@ -8,6 +8,7 @@
 //! benchmark iteration solves the next recorded QP, cycling:
 //!
 //! - `xy_active_set` (20 variables, 80 tilt-polygon rows), warm-started as in the controller;
+//! - `xy_active_set_boxed`: the same through `Box<dyn QpSolver>`, as the controller holds it;
 //! - `xy_active_set_cold`: the same, without warm start;
 //! - `xy_clarabel`: the same QPs through clarabel (interior point, builds its solver per solve);
 //! - `height_active_set`, `height_clarabel`: the height QP (3 variables, 6 thrust rows);
@@ -15,7 +16,7 @@
 //!   `constraints = "none"` and `"qp"` (the bound: `qp` ≤ 3 × `none`).
 
 use divan::{black_box, Bencher};
-use quadctl::control::esspc::{ConstraintSettings, Constraints};
+use quadctl::control::esspc::{ConstraintSettings, Constraints, QpSolverKind};
 use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeFilter, Cascade, Esspc, HinfAttitude, PositionCommand, PositionController,
@@ -111,7 +112,7 @@ fn samples() -> &'static [Recorded; 2] {
     })
 }
 
-fn bench_solver(b: Bencher, loop_index: usize, solver: &mut impl QpSolver, warm: bool) {
+fn bench_solver<S: QpSolver + ?Sized>(b: Bencher, loop_index: usize, solver: &mut S, warm: bool) {
     let qps = &samples()[loop_index];
     assert!(!qps.is_empty());
     let mut i = 0;
@@ -127,6 +128,14 @@ fn bench_solver(b: Bencher, loop_index: usize, solver: &mut impl QpSolver, warm:
 #[divan::bench]
 fn xy_active_set(b: Bencher) {
     bench_solver(b, 1, &mut ActiveSetSolver::new(20, 120, 50).unwrap(), true);
+}
+
+/// The same through `Box<dyn QpSolver>`, as the controller holds it (one virtual call per
+/// solve).
+#[divan::bench]
+fn xy_active_set_boxed(b: Bencher) {
+    let mut solver: Box<dyn QpSolver> = QpSolverKind::ActiveSet.solver(20, 120, 50).unwrap();
+    bench_solver(b, 1, solver.as_mut(), true);
 }
 
 /// x–y QP, active set, cold start.

@@ -498,4 +498,8 @@ impl QpSolver for ActiveSetSolver {
         s.iterations = iterations;
         Ok(&self.solution)
     }
+
+    fn solution(&self) -> &QpSolution {
+        &self.solution
+    }
 }

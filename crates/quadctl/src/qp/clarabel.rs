@@ -162,4 +162,8 @@ impl QpSolver for ClarabelSolver {
         s.iterations = out.iterations as usize;
         Ok(&self.solution)
     }
+
+    fn solution(&self) -> &QpSolution {
+        &self.solution
+    }
 }

@@ -99,7 +99,11 @@ pub enum QpError {
 /// A QP solver: solves the problem held in a [`QpProblem`], starting from the guessed active
 /// set `warm_start` (row indices; may be empty, may hold rows that are not active at the
 /// solution, dependent rows, duplicates or indices ≥ m: each solver decides what it uses).
-pub trait QpSolver {
+///
+/// A solver can be held as a `Box<dyn QpSolver>` (chosen at run time, as the constrained
+/// E-SSPC's `qp_solver` does); such a box can be cloned, and compared with
+/// [`SolverObject::equals`] (every `Clone + PartialEq` solver has both).
+pub trait QpSolver: SolverObject + std::fmt::Debug + Send {
     /// Solves `problem`.
     ///
     /// # Errors
@@ -107,4 +111,67 @@ pub trait QpSolver {
     /// that stops early returns `Ok` with [`QpStatus::IterationLimit`] or
     /// [`QpStatus::Infeasible`] in the solution.
     fn solve(&mut self, problem: &QpProblem, warm_start: &[usize]) -> Result<&QpSolution, QpError>;
+
+    /// The solution of the last solve (no variables and no rows before the first).
+    fn solution(&self) -> &QpSolution;
+}
+
+/// Copies and comparisons of a solver behind `dyn QpSolver`; implemented for every solver that
+/// is `Clone + PartialEq` (there is nothing to write by hand).
+pub trait SolverObject {
+    /// A boxed copy.
+    fn clone_boxed(&self) -> Box<dyn QpSolver>;
+    /// The solver as [`Any`](std::any::Any), to compare it with one of the same type.
+    fn as_any(&self) -> &dyn std::any::Any;
+    /// Whether `other` is a solver of the same type, equal to this one.
+    fn equals(&self, other: &dyn QpSolver) -> bool;
+}
+
+impl<T: QpSolver + Clone + PartialEq + 'static> SolverObject for T {
+    fn clone_boxed(&self) -> Box<dyn QpSolver> {
+        Box::new(self.clone())
+    }
+
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+
+    fn equals(&self, other: &dyn QpSolver) -> bool {
+        other.as_any().downcast_ref::<T>() == Some(self)
+    }
+}
+
+impl Clone for Box<dyn QpSolver> {
+    fn clone(&self) -> Self {
+        self.clone_boxed()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn boxed_solvers_clone_and_compare_by_type_and_state() {
+        let mut p = QpProblem::new(2, 1).unwrap();
+        p.set_hessian(0, 0, 1.0);
+        p.set_hessian(1, 1, 1.0);
+        p.linear_mut().copy_from_slice(&[-1.0, -1.0]);
+        p.set_row(0, &[1.0, 1.0], 1.0);
+        let fresh: Box<dyn QpSolver> = Box::new(ActiveSetSolver::new(2, 1, 10).unwrap());
+        let mut solved = fresh.clone();
+        assert!(solved.equals(fresh.as_ref()));
+        let x = solved.solve(&p, &[]).unwrap().x().to_vec();
+        assert!(!solved.equals(fresh.as_ref()), "a solve changes the state");
+        assert_eq!(solved.solution().x(), &x[..]);
+        assert_eq!(solved.solution().active(), &[0]);
+        let copy = solved.clone();
+        assert!(copy.equals(solved.as_ref()) && copy.solution() == solved.solution());
+        // Another type is never equal, even with the same sizes and nothing solved.
+        let other: Box<dyn QpSolver> = Box::new(ClarabelSolver::new(2, 1, 10).unwrap());
+        assert!(!other.equals(fresh.as_ref()) && !fresh.equals(other.as_ref()));
+        let mut other = other;
+        other.solve(&p, &[]).unwrap();
+        assert!((other.solution().x()[0] - x[0]).abs() < 1e-6);
+    }
 }

@@ -3,44 +3,20 @@
 //! empty set (rate rows dropped, re-solved), counts, and shifts the active set one move for the
 //! next sample.
 
-use super::settings::{ConstraintSettings, QpSolverKind};
+use super::settings::ConstraintSettings;
 use super::statistics::Tally;
 use crate::error::ControlError;
-use crate::qp::{
-    ActiveSetSolver, ClarabelSolver, QpError, QpProblem, QpSolution, QpSolver, QpStatus,
-};
+use crate::qp::{QpError, QpProblem, QpSolver, QpStatus};
 use std::time::Instant;
-
-/// The solver of a loop (boxed: the workspaces differ in size; built once, never per sample).
-#[derive(Debug, Clone, PartialEq)]
-enum Backend {
-    ActiveSet(Box<ActiveSetSolver>),
-    Clarabel(ClarabelSolver),
-}
-
-impl Backend {
-    fn new(kind: QpSolverKind, n: usize, m: usize, cap: usize) -> Result<Self, QpError> {
-        Ok(match kind {
-            QpSolverKind::ActiveSet => Self::ActiveSet(Box::new(ActiveSetSolver::new(n, m, cap)?)),
-            QpSolverKind::Clarabel => Self::Clarabel(ClarabelSolver::new(n, m, cap)?),
-        })
-    }
-
-    fn solve(&mut self, p: &QpProblem, warm: &[usize]) -> Result<&QpSolution, QpError> {
-        match self {
-            Self::ActiveSet(s) => s.solve(p, warm),
-            Self::Clarabel(s) => s.solve(p, warm),
-        }
-    }
-}
 
 /// The QP of one loop: problem, solver, warm start and tally. Rows: `moves × per_move` magnitude
 /// rows, then `moves × per_move_rate` rate rows.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub(super) struct LoopQp {
     /// H, f, C, d of the sample (the controller fills them).
     pub(super) problem: QpProblem,
-    solver: Backend,
+    /// Built once for the loop's sizes (S32); never per sample.
+    solver: Box<dyn QpSolver>,
     /// The next sample's warm start.
     pub(super) warm: Vec<usize>,
     /// Moves Nu of the loop.
@@ -52,6 +28,40 @@ pub(super) struct LoopQp {
     pub(super) tally: Tally,
     /// Start from the shifted active set (true, S32) or cold (for study).
     pub(super) warm_start: bool,
+}
+
+impl PartialEq for LoopQp {
+    fn eq(&self, o: &Self) -> bool {
+        // Every field, so that a new one cannot be forgotten.
+        let Self {
+            problem,
+            solver,
+            warm,
+            moves,
+            per_move,
+            per_move_rate,
+            tally,
+            warm_start,
+        } = self;
+        solver.equals(o.solver.as_ref())
+            && (
+                problem,
+                warm,
+                moves,
+                per_move,
+                per_move_rate,
+                tally,
+                warm_start,
+            ) == (
+                &o.problem,
+                &o.warm,
+                &o.moves,
+                &o.per_move,
+                &o.per_move_rate,
+                &o.tally,
+                &o.warm_start,
+            )
+    }
 }
 
 /// The first move(s) of a solve and whether a magnitude row of move 0 is active.
@@ -76,7 +86,7 @@ impl LoopQp {
         let cap = settings.qp_max_iterations;
         Ok(Self {
             problem: QpProblem::new(n, m_max)?,
-            solver: Backend::new(settings.qp_solver, n, m_max, cap)?,
+            solver: settings.qp_solver.solver(n, m_max, cap)?,
             warm: Vec::with_capacity(2 * m_max),
             moves,
             per_move,
@@ -144,10 +154,7 @@ impl LoopQp {
             // (S19) guard act on the finite last iterate.
             QpStatus::Infeasible => self.tally.infeasible += 1,
         }
-        let solution = match &self.solver {
-            Backend::ActiveSet(s) => s.solution(),
-            Backend::Clarabel(s) => s.solution(),
-        };
+        let solution = self.solver.solution();
         let active = solution.active();
         self.tally.record(iterations, !active.is_empty());
         let at_limit = active.iter().any(|&r| r < self.per_move);

@@ -2,6 +2,7 @@
 //! `qp_solver`, `tilt_faces`, the optional rate limits and the iteration cap.
 
 use crate::error::{check, ConfigError};
+use crate::qp::{ActiveSetSolver, ClarabelSolver, QpError, QpSolver};
 
 /// Default number of faces of the tilt polygon (S31).
 pub const DEFAULT_TILT_FACES: usize = 8;
@@ -43,6 +44,25 @@ crate::error::word_enum!(QpSolverKind {
     ActiveSet = "active-set",
     Clarabel = "clarabel",
 });
+
+impl QpSolverKind {
+    /// A solver of this kind for up to `n_max` variables and `m_max` rows, stopping after
+    /// `max_iterations` (≥ 1) iterations (built once; its workspace is reused by every solve).
+    ///
+    /// # Errors
+    /// [`QpError::Empty`] for `n_max` = 0 or `max_iterations` = 0.
+    pub fn solver(
+        self,
+        n_max: usize,
+        m_max: usize,
+        max_iterations: usize,
+    ) -> Result<Box<dyn QpSolver>, QpError> {
+        Ok(match self {
+            Self::ActiveSet => Box::new(ActiveSetSolver::new(n_max, m_max, max_iterations)?),
+            Self::Clarabel => Box::new(ClarabelSolver::new(n_max, m_max, max_iterations)?),
+        })
+    }
+}
 
 /// The constraint settings of the E-SSPC (S30–S32), validated by [`Self::validate`].
 #[derive(Debug, Clone, PartialEq)]
@@ -147,6 +167,15 @@ mod tests {
                 ..ok.clone()
             };
             assert!(s.validate().is_ok());
+        }
+    }
+
+    #[test]
+    fn solver_kinds_build_their_solvers() {
+        for kind in [QpSolverKind::ActiveSet, QpSolverKind::Clarabel] {
+            assert!(kind.solver(3, 6, 10).is_ok());
+            assert_eq!(kind.solver(0, 6, 10).unwrap_err(), QpError::Empty);
+            assert_eq!(kind.solver(3, 6, 0).unwrap_err(), QpError::Empty);
         }
     }
 }

@@ -69,10 +69,7 @@ fn samples() -> &'static [Recorded; 2] {
         let s = common::builtin("saturation");
         let c = &s.controller;
         let vehicle = s.vehicle.params().unwrap();
-        let settings = ConstraintSettings {
-            constraints: Constraints::Qp,
-            ..ConstraintSettings::default()
-        };
+        let settings = ConstraintSettings::qp(QpSolverKind::ActiveSet);
         let esspc = Esspc::new(
             &vehicle,
             c.esspc().expect("an mpc-hinf controller"),

@@ -6,6 +6,7 @@
 
 mod common;
 
+use quadctl::control::esspc::constrained::{DEFAULT_QP_MAX_ITERATIONS, DEFAULT_TILT_FACES};
 use quadctl::control::esspc::{ConstraintSettings, Constraints, QpSolverKind};
 use quadctl::control::IntegralAction;
 use quadctl::control::{
@@ -138,11 +139,24 @@ fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
 }
 
 fn qp(solver: QpSolverKind) -> ConstraintSettings {
-    ConstraintSettings {
-        constraints: Constraints::Qp,
-        qp_solver: solver,
-        ..ConstraintSettings::default()
-    }
+    ConstraintSettings::qp(solver)
+}
+
+/// `qp` with the active-set solver and these rate limits and iteration cap.
+fn qp_with(
+    thrust_rate_max_n_s: Option<f64>,
+    tilt_rate_max_s: Option<f64>,
+    qp_max_iterations: usize,
+) -> ConstraintSettings {
+    ConstraintSettings::new(
+        Constraints::Qp,
+        QpSolverKind::ActiveSet,
+        DEFAULT_TILT_FACES,
+        thrust_rate_max_n_s,
+        tilt_rate_max_s,
+        qp_max_iterations,
+    )
+    .unwrap()
 }
 
 #[test]
@@ -301,11 +315,7 @@ fn saturation_every_qp_respects_the_limits_without_the_clamp_and_warm_start_pays
 fn rate_limits_hold_and_an_unreachable_one_is_dropped_and_counted() {
     let s = common::saturating(6.0);
     let dt = s.timing.position_step_s;
-    let settings = ConstraintSettings {
-        thrust_rate_max_n_s: Some(20.0),
-        tilt_rate_max_s: Some(1.0),
-        ..qp(QpSolverKind::ActiveSet)
-    };
+    let settings = qp_with(Some(20.0), Some(1.0), DEFAULT_QP_MAX_ITERATIONS);
     let mut c = esspc(&s, Some(&settings));
     // Drive it by hand: a step of the reference from hover, measured at rest.
     let m = common::measurement();
@@ -342,10 +352,7 @@ fn rate_limits_hold_and_an_unreachable_one_is_dropped_and_counted() {
 #[test]
 fn at_the_iteration_cap_the_last_iterate_and_the_guard_keep_commands_within_limits() {
     let s = common::saturating(14.0);
-    let capped = ConstraintSettings {
-        qp_max_iterations: 1,
-        ..qp(QpSolverKind::ActiveSet)
-    };
+    let capped = qp_with(None, None, 1);
     let log = run_pair(&s, esspc(&s, Some(&capped)), esspc(&s, None));
     let flown = log.flown.unwrap();
     let stats = flown.qp_stats().unwrap();
@@ -362,13 +369,30 @@ fn constraints_none_leaves_the_controller_unchanged() {
     let none = esspc(&s, Some(&ConstraintSettings::default()));
     assert_eq!(plain, none);
     assert!(none.qp_stats().is_none());
-    let bad = ConstraintSettings {
-        tilt_faces: 2,
-        ..qp(QpSolverKind::ActiveSet)
-    };
+    // A bad key is refused when the settings are made (never a controller built on them),
+    // by Esspc::new from the tuning's keys, and by serde.
+    let bad = ConstraintSettings::new(
+        Constraints::Qp,
+        QpSolverKind::ActiveSet,
+        2,
+        None,
+        None,
+        DEFAULT_QP_MAX_ITERATIONS,
+    );
+    assert_eq!(bad.unwrap_err().key, "controller.esspc.tilt_faces");
+    let mut tuning = s.controller.esspc().unwrap().clone();
+    tuning.thrust_rate_max_n_s = Some(f64::NAN);
+    let e = Esspc::new(
+        &s.vehicle.params().unwrap(),
+        &tuning,
+        &s.controller.limits().unwrap(),
+        s.timing.position_step_s,
+        s.controller.integral(),
+    )
+    .unwrap_err();
     assert_eq!(
-        esspc(&s, None).with_constraints(&bad).unwrap_err().key,
-        "controller.esspc.tilt_faces"
+        e.to_string(),
+        "controller.esspc.thrust_rate_max_n_s: must be a finite number, got NaN"
     );
 }
 
@@ -396,8 +420,8 @@ fn the_scenario_keys_build_the_qp_and_its_statistics_reach_the_run_output() {
     assert!(stats.height.active_fraction > 0.0 && stats.xy.active_fraction > 0.0);
     assert!(stats.xy.solve_time_us.median > 0.0);
     // The polygon in force is the scenario's: 12 faces × 10 moves.
-    let settings = s.controller.esspc().unwrap().constraint_settings();
-    assert_eq!(settings.tilt_faces, 12);
+    let settings = s.controller.esspc().unwrap().constraint_settings().unwrap();
+    assert_eq!(settings.tilt_faces(), 12);
     let e = Esspc::new(
         &s.vehicle.params().unwrap(),
         s.controller.esspc().unwrap(),

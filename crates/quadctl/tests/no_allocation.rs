@@ -8,7 +8,8 @@ use nalgebra::Vector3;
 use quadctl::control::backstepping::{
     BacksteppingAttitude, BacksteppingGains, BacksteppingPosition,
 };
-use quadctl::control::esspc::{ConstraintSettings, Constraints};
+use quadctl::control::esspc::constrained::{DEFAULT_QP_MAX_ITERATIONS, DEFAULT_TILT_FACES};
+use quadctl::control::esspc::{ConstraintSettings, Constraints, QpSolverKind};
 use quadctl::control::IntegralAction;
 use quadctl::control::{
     AttitudeController, AttitudeFilter, AttitudeInput, AttitudeReference, CommandLimits, Esspc,
@@ -81,12 +82,15 @@ fn controller_steps_allocate_nothing() {
         thrust_max: 7.3,
         tilt_max: 0.02,
     };
-    let qp = ConstraintSettings {
-        constraints: Constraints::Qp,
-        thrust_rate_max_n_s: Some(5.0),
-        tilt_rate_max_s: Some(0.2),
-        ..ConstraintSettings::default()
-    };
+    let qp = ConstraintSettings::new(
+        Constraints::Qp,
+        QpSolverKind::ActiveSet,
+        DEFAULT_TILT_FACES,
+        Some(5.0),
+        Some(0.2),
+        DEFAULT_QP_MAX_ITERATIONS,
+    )
+    .unwrap();
     let mut esspc_qp = Esspc::new(
         &v,
         &EsspcTuning::default(),

@@ -130,27 +130,31 @@ impl Default for EsspcTuning {
             reference_thrust: ReferenceThrust::default(),
             height: HeightTuning::default(),
             xy: XyTuning::default(),
-            constraints: k.constraints,
-            qp_solver: k.qp_solver,
-            tilt_faces: k.tilt_faces,
-            thrust_rate_max_n_s: k.thrust_rate_max_n_s,
-            tilt_rate_max_s: k.tilt_rate_max_s,
-            qp_max_iterations: k.qp_max_iterations,
+            constraints: k.constraints(),
+            qp_solver: k.qp_solver(),
+            tilt_faces: k.tilt_faces(),
+            thrust_rate_max_n_s: k.thrust_rate_max_n_s(),
+            tilt_rate_max_s: k.tilt_rate_max_s(),
+            qp_max_iterations: k.qp_max_iterations(),
         }
     }
 }
 
 impl EsspcTuning {
-    /// The constraint keys of the tuning as [`ConstraintSettings`] (S30–S32).
-    pub fn constraint_settings(&self) -> ConstraintSettings {
-        ConstraintSettings {
-            constraints: self.constraints,
-            qp_solver: self.qp_solver,
-            tilt_faces: self.tilt_faces,
-            thrust_rate_max_n_s: self.thrust_rate_max_n_s,
-            tilt_rate_max_s: self.tilt_rate_max_s,
-            qp_max_iterations: self.qp_max_iterations,
-        }
+    /// The constraint keys of the tuning as checked [`ConstraintSettings`] (S30–S32).
+    ///
+    /// # Errors
+    /// A bad constraint key, named in full (`controller.esspc.tilt_faces`), as
+    /// [`ConstraintSettings::new`] refuses it.
+    pub fn constraint_settings(&self) -> Result<ConstraintSettings, ConfigError> {
+        ConstraintSettings::new(
+            self.constraints,
+            self.qp_solver,
+            self.tilt_faces,
+            self.thrust_rate_max_n_s,
+            self.tilt_rate_max_s,
+            self.qp_max_iterations,
+        )
     }
 }
 
@@ -249,7 +253,7 @@ impl Esspc {
             constrained: None,
         };
         // The constraint keys are named in full (`controller.esspc.tilt_faces`).
-        Ok(unconstrained.with_constraints(&tuning.constraint_settings())?)
+        Ok(unconstrained.with_constraints(&tuning.constraint_settings()?)?)
     }
 
     /// The same controller with the constraint settings of (S30–S32): with
@@ -261,10 +265,10 @@ impl Esspc {
     /// active in the QP solution.
     ///
     /// # Errors
-    /// A setting that [`ConstraintSettings::validate`] refuses.
+    /// A QP workspace that cannot be made for these horizons (key
+    /// `controller.esspc.constraints`); the settings themselves are valid by construction.
     pub fn with_constraints(mut self, settings: &ConstraintSettings) -> Result<Self, ConfigError> {
-        settings.validate()?;
-        self.constrained = match settings.constraints {
+        self.constrained = match settings.constraints() {
             Constraints::None => None,
             Constraints::Qp => Some(Box::new(Constrained::new(
                 settings,

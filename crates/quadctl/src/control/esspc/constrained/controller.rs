@@ -51,8 +51,7 @@ impl Constrained {
         nu_z: usize,
         nu_xy: usize,
     ) -> Result<Self, ConfigError> {
-        settings.validate()?;
-        let faces = settings.tilt_faces;
+        let faces = settings.tilt_faces();
         let to_config = |e: QpError| {
             ConfigError::new("controller.esspc.constraints", Rule::Other(e.to_string()))
         };
@@ -102,7 +101,7 @@ impl Constrained {
             q.row(2 * j + 1)[j] = -1.0;
             q.problem.bound_mut()[2 * j + 1] = u1r - limits.thrust_min;
         }
-        let rate = self.settings.thrust_rate_max_n_s;
+        let rate = self.settings.thrust_rate_max_n_s();
         if let Some(rate) = rate {
             let delta = self.step * rate;
             let base = q.magnitude_rows();
@@ -166,7 +165,7 @@ impl Constrained {
                 q.problem.bound_mut()[i] = radius - a[0] * u_ref.x - a[1] * u_ref.y;
             }
         }
-        let rate = self.settings.tilt_rate_max_s;
+        let rate = self.settings.tilt_rate_max_s();
         if let Some(rate) = rate {
             let delta = self.step * rate;
             let base = q.magnitude_rows();

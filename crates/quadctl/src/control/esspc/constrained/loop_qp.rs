@@ -83,10 +83,10 @@ impl LoopQp {
         per_move_rate: usize,
     ) -> Result<Self, QpError> {
         let m_max = moves * (per_move + per_move_rate);
-        let cap = settings.qp_max_iterations;
+        let cap = settings.qp_max_iterations();
         Ok(Self {
             problem: QpProblem::new(n, m_max)?,
-            solver: settings.qp_solver.solver(n, m_max, cap)?,
+            solver: settings.qp_solver().solver(n, m_max, cap)?,
             warm: Vec::with_capacity(2 * m_max),
             moves,
             per_move,

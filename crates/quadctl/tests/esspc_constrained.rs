@@ -433,3 +433,22 @@ fn the_scenario_keys_build_the_qp_and_its_statistics_reach_the_run_output() {
     let [_, xy] = e.qp_snapshots().unwrap();
     assert_eq!(xy.problem.m_max(), 10 * (12 + 4));
 }
+
+#[test]
+fn a_second_run_of_the_same_simulation_gives_the_same_qp_statistics() {
+    // A run resets the controller; its QP statistics start afresh (the iteration total too).
+    let mut s = common::builtin("saturation");
+    s.duration_s = 4.0;
+    let quadctl::scenario::ControlLaw::MpcHinf { esspc, .. } = &mut s.controller.law else {
+        panic!("saturation flies the E-SSPC");
+    };
+    esspc.constraints = Constraints::Qp;
+    let mut sim = s.build().unwrap();
+    sim.measure_control_time = false;
+    let first = sim.run().qp_stats.expect("qp");
+    let second = sim.run().qp_stats.expect("qp");
+    // The premise: the step at 2 s takes iterations.
+    assert!(first.xy.iterations_mean > 0.0 && first.height.iterations_mean > 0.0);
+    // Everything but the wall-clock solve times.
+    assert_eq!(second.metrics(), first.metrics());
+}

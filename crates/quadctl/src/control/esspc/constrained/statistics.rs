@@ -177,16 +177,23 @@ impl Tally {
 
     /// Back to empty, keeping the storage.
     pub(super) fn clear(&mut self) {
-        for c in [&mut self.counts, &mut self.active_counts, &mut self.times] {
-            c.iter_mut().for_each(|c| *c = 0);
+        // Every field by name, so that none is forgotten (the iteration total once was).
+        let Self {
+            counts,
+            active_counts,
+            times,
+            samples,
+            total,
+            active,
+            infeasible,
+            limit,
+            max,
+        } = self;
+        for c in [counts, active_counts, times] {
+            c.fill(0);
         }
-        (
-            self.samples,
-            self.active,
-            self.infeasible,
-            self.limit,
-            self.max,
-        ) = (0, 0, 0, 0, 0);
+        (*samples, *total, *active, *infeasible, *limit) = (0, 0, 0, 0, 0);
+        *max = 0;
     }
 
     /// A sample of `iterations`, with (`active`) or without an active row.
@@ -323,5 +330,32 @@ mod tests {
         assert_eq!(t.times[0], 2);
         assert_eq!(t.times[TIME_BINS - 1], 1);
         assert!(TIME_BIN_START_NS * TIME_BIN_RATIO.powi(TIME_BINS as i32) > 1e9);
+    }
+
+    #[test]
+    fn clear_forgets_everything_and_the_mean_starts_afresh() {
+        let mut t = Tally::new(10);
+        for i in [4, 6, 8] {
+            t.record(i, true);
+        }
+        t.infeasible += 1;
+        t.limit += 1;
+        t.record_time(5e-6);
+        let first = t.stats();
+        t.clear();
+        assert!(
+            t == Tally::new(10),
+            "left over: {} samples, {} iterations",
+            t.samples,
+            t.total
+        );
+        for i in [4, 6, 8] {
+            t.record(i, true);
+        }
+        t.infeasible += 1;
+        t.limit += 1;
+        t.record_time(5e-6);
+        assert_eq!(t.stats(), first);
+        assert_eq!(first.iterations_mean, 6.0);
     }
 }

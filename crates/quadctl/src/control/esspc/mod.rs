@@ -177,7 +177,7 @@ pub struct Esspc {
 }
 
 impl Esspc {
-    /// The controller for the design `vehicle`, updated every `step` = Δt [s].
+    /// The controller for the design `vehicle`, updated every `step` = Δt \[s\].
     ///
     /// # Errors
     /// The first bad parameter, named in the tuning's terms (`height.horizon`, `xy.q[1]`,
@@ -294,7 +294,7 @@ impl Esspc {
         }
     }
 
-    /// Sets the commands taken as sent at the previous sample — U1 [N] and ū — for the rate rows
+    /// Sets the commands taken as sent at the previous sample — U1 \[N\] and ū — for the rate rows
     /// of (S31) (for tests, and for a controller taking over from another one). No effect
     /// without `qp`; a reset forgets them.
     pub fn set_previous_commands(&mut self, thrust: f64, u_bar: Vector2<f64>) {

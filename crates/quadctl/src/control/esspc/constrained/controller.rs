@@ -13,7 +13,7 @@ use nalgebra::Vector2;
 /// What the QPs of the last sample commanded, before the (S19) guard.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct QpCommand {
-    /// U1r + ũ_z*(0) [N].
+    /// U1r + ũ_z*(0) \[N\].
     pub thrust: f64,
     /// ū_r + ũ_xy*(0) [–].
     pub u_bar: Vector2<f64>,

@@ -27,18 +27,18 @@ pub struct QpLoopStats {
     pub infeasible_count: u64,
     /// Samples whose solve stopped at the iteration cap.
     pub iteration_limit_count: u64,
-    /// Wall-clock time of one sample's solve(s) [µs]: median and 99th percentile, to 1 %
+    /// Wall-clock time of one sample's solve(s) \[µs\]: median and 99th percentile, to 1 %
     /// (geometric centre of a logarithmic bin); not reproducible from run to run.
     pub solve_time_us: SolveTime,
 }
 
-/// Median and 99th percentile of the measured solve times of one loop [µs].
+/// Median and 99th percentile of the measured solve times of one loop \[µs\].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SolveTime {
-    /// Median [µs].
+    /// Median \[µs\].
     pub median: f64,
-    /// 99th percentile [µs].
+    /// 99th percentile \[µs\].
     pub p99: f64,
 }
 
@@ -93,7 +93,7 @@ pub struct QpMetrics {
     pub xy: QpLoopMetrics,
 }
 
-/// `qp_solve_time_us` in `timing.json`: both loops' measured solve times [µs].
+/// `qp_solve_time_us` in `timing.json`: both loops' measured solve times \[µs\].
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct QpSolveTimes {

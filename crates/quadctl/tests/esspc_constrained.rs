@@ -458,9 +458,9 @@ fn a_second_run_of_the_same_simulation_gives_the_same_qp_statistics() {
     };
     esspc.constraints = Constraints::Qp;
     let mut sim = s.build().unwrap();
-    sim.measure_control_time = false;
-    let first = sim.run().qp_stats.expect("qp");
-    let second = sim.run().qp_stats.expect("qp");
+    sim.set_measure_control_time(false);
+    let first = *sim.run().controller.get::<QpStats>().expect("qp");
+    let second = *sim.run().controller.get::<QpStats>().expect("qp");
     // The premise: the step at 2 s takes iterations.
     assert!(first.xy.iterations_mean > 0.0 && first.height.iterations_mean > 0.0);
     // Everything but the wall-clock solve times.

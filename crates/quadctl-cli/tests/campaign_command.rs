@@ -350,3 +350,59 @@ fn bad_campaigns_exit_2_naming_the_key_or_the_file() {
         "runs.csv",
     );
 }
+
+#[test]
+fn a_kept_rotor_run_writes_the_files_quadctl_run_writes() {
+    // A rotor base: its metrics.json has `rotor_saturation_fraction` (and the prioritized
+    // allocation's yaw share), which `quadctl run` writes and a kept trace must write too.
+    let tmp = temp_dir("campaign-keep-rotors");
+    let file = write_campaign(
+        &tmp,
+        r#"
+[campaign]
+name = "keep-rotors"
+base = "circle-rotors"
+runs = 2
+seed = 3
+controllers = ["mpc-hinf"]
+set = { "duration_s" = 0.6, "simulation.log_every" = 7 }
+
+[[vary]]
+key = "plant.mass_scale"
+dist = "uniform"
+low = 0.9
+high = 1.1
+"#,
+    );
+    let out = tmp.join("out");
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        out.to_str().unwrap(),
+        "--keep-traces",
+        "1",
+    ]);
+    let kept: Vec<_> = std::fs::read_dir(out.join("traces"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    assert_eq!(kept.len(), 1);
+    let kept = &kept[0];
+    let again = tmp.join("again");
+    run_ok(&[
+        "run",
+        kept.join("scenario.toml").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    let metrics = std::fs::read_to_string(kept.join("metrics.json")).unwrap();
+    assert!(metrics.contains("rotor_saturation_fraction"), "{metrics}");
+    for name in ["metrics.json", "trace.csv", "scenario.toml"] {
+        assert_eq!(
+            std::fs::read(kept.join(name)).unwrap(),
+            std::fs::read(again.join(name)).unwrap(),
+            "{name} of the kept run and of `quadctl run` differ"
+        );
+    }
+}

@@ -291,7 +291,8 @@ pub fn write_outputs(c: &Campaign, dir: &Path, rows: &[RunRow]) -> Result<(), St
 
 /// `traces/<base>-<controller>-draw<i>/`: the K worst draws per base and controller by
 /// position ISE (runs that did not complete first), flown again (a run repeats bit for bit)
-/// with their trace, metrics and scenario.
+/// with their trace, metrics and scenario: the files `quadctl run` writes for that scenario,
+/// byte for byte (the same [`crate::run::simulate_thinned`]).
 fn keep_traces(c: &Campaign, dir: &Path, rows: &[RunRow], k: usize) -> Result<(), String> {
     for (b, base) in c.spec().bases.iter().enumerate() {
         for (ci, controller) in c.spec().controllers.iter().enumerate() {
@@ -307,14 +308,15 @@ fn keep_traces(c: &Campaign, dir: &Path, rows: &[RunRow], k: usize) -> Result<()
                     .then(x.draw.cmp(&y.draw))
             });
             for r in mine.into_iter().take(k) {
-                let (s, run) = c.trace(r.draw, b, ci).map_err(|e| e.to_string())?;
+                let s = c.scenario(r.draw, b, ci).map_err(|e| e.to_string())?;
+                // Flown as `quadctl run` flies it, so the files are the ones it writes.
+                let (run, m) = crate::run::simulate_thinned(&s).map_err(|f| f.message)?;
                 let stem = std::path::Path::new(base)
                     .file_stem()
                     .map_or(base.clone(), |s| s.to_string_lossy().into_owned());
                 let out = dir
                     .join("traces")
                     .join(format!("{stem}-{}-draw{}", controller.label, r.draw));
-                let m = metrics::compute(&run.trace);
                 let times = metrics::control_time(&run.control_times);
                 output::write_run(&out, &s, &run, &m, &times).map_err(|e| format!("{e:#}"))?;
             }

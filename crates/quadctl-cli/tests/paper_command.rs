@@ -226,4 +226,25 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         !html.contains("<img") && !html.contains("src=\"http"),
         "self-contained"
     );
+    // Emphasis is rendered, not printed with its asterisks; the claims' evidence (prose) is
+    // left-aligned like the claims, the verdicts too.
+    assert!(
+        html.contains("(<em>Automatica</em> 46"),
+        "emphasis not rendered"
+    );
+    assert!(!html.contains("*Automatica*"));
+    let claims = &html[html
+        .find("<th class=\"text\">claim</th>")
+        .expect("the claims table")..];
+    let claims = &claims[..claims.find("</table>").unwrap()];
+    assert!(claims.starts_with(
+        "<th class=\"text\">claim</th><th class=\"text\">verdict</th><th class=\"text\">evidence</th>"
+    ));
+    assert_eq!(
+        claims.matches("<td class=\"text\">").count(),
+        claims.matches("<td").count(),
+        "every claims cell left-aligned"
+    );
+    // A column of numbers stays right-aligned (Table 1's ISE).
+    assert!(html.contains("<th>MPC + H∞ (ours)</th>"));
 }

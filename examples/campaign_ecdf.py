@@ -56,7 +56,7 @@ with tempfile.TemporaryDirectory() as d:
     path.write_text(CAMPAIGN)
     campaign = quadctl.Campaign.load(path)
 
-result = campaign.run(jobs=0, progress=lambda done, total: print(f"\r{done}/{total} runs", end=""))
+result = campaign.run(progress=lambda done, total: print(f"\r{done}/{total} runs", end=""))
 print()
 rows = result.rows
 

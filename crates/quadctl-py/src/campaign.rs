@@ -4,6 +4,7 @@
 //! summary is `summary.json`. `_run_chunk` / `_result_from_chunks` are what `run_ray` sends to
 //! and gathers from its Ray tasks.
 
+use crate::frame::data_frame;
 use crate::guard::catch;
 use crate::rows;
 use numpy::PyArray1;
@@ -23,11 +24,18 @@ create_exception!(
     PyValueError,
     "A campaign file that cannot be loaded (a `ValueError`): unreadable, a bad key of the \
      campaign file, a base or controller that does not load, or a varied key whose support \
-     reaches an invalid scenario. The message names the file and the key."
+     reaches an invalid scenario. The message names the file and the key; `key` is that dotted \
+     key (`campaign.runs`, `vary[0].low`, the varied `plant.mass_scale`), or None for a file \
+     that cannot be read or is not TOML."
 );
 
-fn campaign_error(e: CampaignError) -> PyErr {
-    CampaignFileError::new_err(e.to_string())
+/// The `CampaignFileError` of `e`: its message, and its key as `key`.
+fn campaign_error(py: Python<'_>, e: CampaignError) -> PyErr {
+    let err = CampaignFileError::new_err(e.to_string());
+    // Setting an attribute on a fresh exception instance cannot fail; if it ever did, the
+    // exception would still be raised with its message.
+    let _ = err.value(py).setattr("key", e.key());
+    err
 }
 
 /// A loaded, checked campaign. Immutable and picklable (its file name and text).
@@ -69,9 +77,28 @@ impl PyCampaignResult {
         self.run_rows.len()
     }
 
+    /// The runs table (`rows`) as a `pandas.DataFrame`, one column per `runs.csv` column in
+    /// its order, one row per run (pandas is imported here, not before).
+    ///
+    /// # Errors
+    /// `ImportError` saying how to install pandas if it is not installed.
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        data_frame(
+            py,
+            "CampaignResult.to_pandas()",
+            self.rows.bind(py),
+            &self.columns,
+        )
+    }
+
     fn __repr__(&self) -> String {
         format!("CampaignResult({} runs)", self.run_rows.len())
     }
+}
+
+/// The thread count `Campaign::run_range` takes for a Python `jobs`: None (or 0) is every core.
+fn all_cores(jobs: Option<usize>) -> usize {
+    jobs.unwrap_or(0)
 }
 
 /// The draws `draws` of `c` (clipped to its draw count) on `jobs` threads with the GIL
@@ -125,7 +152,7 @@ fn run_with_progress(
     });
     let rows = match result {
         Ok(Ok(Ok(rows))) => rows,
-        Ok(Ok(Err(e))) => return Err(campaign_error(e)),
+        Ok(Ok(Err(e))) => return Err(campaign_error(py, e)),
         Ok(Err(panic)) => return Err(panic),
         Err(_) => {
             return Err(PyRuntimeError::new_err(
@@ -263,7 +290,7 @@ impl PyCampaign {
         let spec = name_or_path.to_string_lossy().into_owned();
         let campaign = py.detach(move || catch(move || Campaign::load(&spec)))?;
         Ok(Self {
-            campaign: campaign.map_err(campaign_error)?,
+            campaign: campaign.map_err(|e| campaign_error(py, e))?,
         })
     }
 
@@ -276,7 +303,7 @@ impl PyCampaign {
     fn from_text(py: Python<'_>, file_name: String, text: String) -> PyResult<Self> {
         let campaign = py.detach(move || catch(move || Campaign::from_text(&file_name, &text)))?;
         Ok(Self {
-            campaign: campaign.map_err(campaign_error)?,
+            campaign: campaign.map_err(|e| campaign_error(py, e))?,
         })
     }
 
@@ -310,41 +337,48 @@ impl PyCampaign {
         self.campaign.varied_keys()
     }
 
-    /// Runs draws `start` … `stop − 1` (default: all) on `jobs` threads (0: every core) with
-    /// the GIL released; `progress(done, total)`, if given, is called from this thread as runs
-    /// finish (every ~0.1 s) and once at the end.
+    /// Runs draws `start` … `stop − 1` (default: all) on `jobs` threads (None, the default,
+    /// or 0: every core) with the GIL released; `progress(done, total)`, if given, is called
+    /// from this thread as runs finish (every ~0.1 s) and once at the end.
     ///
     /// # Errors
     /// `RuntimeError` if the thread pool cannot start or Rust panicked; whatever `progress`
     /// raised (after the runs have finished).
-    #[pyo3(signature = (jobs = 0, progress = None, start = 0, stop = None))]
+    #[pyo3(signature = (jobs = None, progress = None, start = 0, stop = None))]
     fn run(
         &self,
         py: Python<'_>,
-        jobs: usize,
+        jobs: Option<usize>,
         progress: Option<Bound<'_, PyAny>>,
         start: u64,
         stop: Option<u64>,
     ) -> PyResult<PyCampaignResult> {
         let stop = stop.unwrap_or(u64::MAX);
-        let rows = run_with_progress(py, &self.campaign, start..stop, jobs, progress.as_ref())?;
+        let rows = run_with_progress(
+            py,
+            &self.campaign,
+            start..stop,
+            all_cores(jobs),
+            progress.as_ref(),
+        )?;
         result(py, &self.campaign, rows)
     }
 
-    /// The rows of draws `start` … `stop − 1` on `jobs` threads (GIL released), as bytes that
-    /// `_result_from_chunks` reads back bit for bit: what one `run_ray` task computes.
+    /// The rows of draws `start` … `stop − 1` on `jobs` threads (None or 0: every core; GIL
+    /// released), as bytes that `_result_from_chunks` reads back bit for bit: what one
+    /// `run_ray` task computes.
     ///
     /// # Errors
     /// As `run`.
-    #[pyo3(signature = (start, stop, jobs = 1))]
+    #[pyo3(signature = (start, stop, jobs = Some(1)))]
     fn _run_chunk<'py>(
         &self,
         py: Python<'py>,
         start: u64,
         stop: u64,
-        jobs: usize,
+        jobs: Option<usize>,
     ) -> PyResult<Bound<'py, PyBytes>> {
-        let rows = run_with_progress(py, &self.campaign, start..stop, jobs, None)?;
+        let rows = run_with_progress(py, &self.campaign, start..stop, all_cores(jobs), None)?;
         let bytes = py.detach(|| rows::encode(&rows));
         Ok(PyBytes::new(py, &bytes))
     }

@@ -7,6 +7,7 @@
 
 mod campaign;
 mod error;
+mod frame;
 mod guard;
 mod rows;
 mod run;

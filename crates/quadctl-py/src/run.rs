@@ -2,12 +2,13 @@
 //! as the CLI's `metrics.json`) and trace (numpy arrays by `trace.csv` column).
 
 use crate::error::scenario_error;
+use crate::frame::data_frame;
 use crate::guard::catch;
 use crate::scenario::{assignment, PyScenario};
 use numpy::{PyArray1, PyArrayMethods};
-use pyo3::exceptions::{PyImportError, PyMemoryError, PyRuntimeError};
+use pyo3::exceptions::{PyMemoryError, PyRuntimeError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 use quadctl::error::ConfigError;
 use quadctl::metrics::{self, Metrics, MetricsAccumulator, MetricsFile, TimingFile};
 use quadctl::scenario::Scenario;
@@ -17,7 +18,9 @@ use std::mem::MaybeUninit;
 /// The result of [`run`].
 #[pyclass(name = "Run", module = "quadctl", frozen)]
 pub struct PyRun {
-    /// `{"kind": "completed"}` or `{"kind": "diverged", "reason": …, "t_s": …, "detail": …}`.
+    /// How the run ended: a `quadctl.Termination` (`kind` `completed`, `diverged` or
+    /// `controller_error`, with `t_s`, `reason`, `detail`), which also reads as the dict
+    /// `metrics.json` holds (`{"kind": "completed"}`).
     #[pyo3(get)]
     termination: Py<PyAny>,
     /// The contents of `metrics.json` as a nested dict.
@@ -38,27 +41,28 @@ pub struct PyRun {
 
 #[pymethods]
 impl PyRun {
-    /// The trace as a `pandas.DataFrame`, columns in `trace.csv` order.
+    /// The trace as a `pandas.DataFrame`, one column per `trace.csv` column, in its order
+    /// (pandas is imported here, not before).
     ///
     /// # Errors
-    /// `ImportError` if pandas is not installed.
+    /// `ImportError` saying how to install pandas if it is not installed.
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        data_frame(py, "Run.to_pandas()", self.trace.bind(py), &self.columns)
+    }
+
+    /// The same as `to_pandas` (its first name).
+    ///
+    /// # Errors
+    /// As `to_pandas`.
     fn trace_frame<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let pandas = py.import("pandas").map_err(|e| {
-            PyImportError::new_err(format!(
-                "Run.trace_frame() needs pandas (pip install pandas); Run.trace has the same \
-                 columns as numpy arrays ({e})"
-            ))
-        })?;
-        let kwargs = PyDict::new(py);
-        kwargs.set_item("columns", PyList::new(py, &self.columns)?)?;
-        pandas.call_method("DataFrame", (self.trace.bind(py),), Some(&kwargs))
+        data_frame(py, "Run.trace_frame()", self.trace.bind(py), &self.columns)
     }
 
     fn __repr__(&self, py: Python<'_>) -> String {
         let kind = self
             .termination
             .bind(py)
-            .get_item("kind")
+            .getattr("kind")
             .and_then(|k| k.extract::<String>())
             .unwrap_or_default();
         format!("Run({kind}, {} trace rows)", self.rows(py))
@@ -202,7 +206,10 @@ pub fn run(
     let json = py.import("json")?;
     let metrics = json.call_method1("loads", (data.metrics_json,))?;
     let timing = json.call_method1("loads", (data.timing_json,))?;
-    let termination = metrics.get_item("termination")?.call_method0("copy")?;
+    let termination = py
+        .import("quadctl._results")?
+        .getattr("Termination")?
+        .call_method1("_from_record", (metrics.get_item("termination")?,))?;
     let trace = PyDict::new(py);
     for (c, name) in names.iter().enumerate() {
         let column = table.get_item(c)?;

@@ -4,10 +4,10 @@
 use crate::error::{from_load, scenario_error};
 use crate::guard::catch;
 use crate::values;
-use pyo3::exceptions::PyRuntimeError;
+use pyo3::exceptions::{PyKeyError, PyRuntimeError};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
-use quadctl::scenario::load::{self, Source};
+use pyo3::types::{PyDict, PyString, PyTuple};
+use quadctl::scenario::load::{self, LoadError, Source};
 use quadctl::scenario::Scenario;
 use std::path::PathBuf;
 
@@ -54,6 +54,29 @@ impl PyScenario {
         }
     }
 
+    /// The scenario read by `read` (a built-in or a file; GIL released, panics caught),
+    /// validated.
+    fn read(
+        py: Python<'_>,
+        read: impl FnOnce() -> Result<Source, LoadError> + Send,
+    ) -> PyResult<Self> {
+        let source = py.detach(move || catch(read))?;
+        let source = source.map_err(|e| from_load(py, e))?;
+        Self::parse(py, source.name, source.text, Vec::new())
+    }
+
+    /// The scenario file at `path`, validated.
+    fn read_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        let path = utf8(py, &path)?;
+        Self::read(py, move || load::read_file(&path))
+    }
+
+    /// The scenario as a TOML document, every default written out (what `to_toml` writes).
+    fn document(&self) -> PyResult<toml::Value> {
+        catch(|| toml::Value::try_from(self.scenario.resolved()))?
+            .map_err(|e| PyRuntimeError::new_err(format!("cannot write the scenario as TOML: {e}")))
+    }
+
     /// A copy with `KEY=VALUE` appended to the overrides, validated.
     pub(crate) fn with_assignments(
         &self,
@@ -64,6 +87,18 @@ impl PyScenario {
         overrides.extend(more);
         Self::parse(py, self.source_name.clone(), self.text.clone(), overrides)
     }
+}
+
+/// A path as text (the loader takes UTF-8 paths).
+fn utf8(py: Python<'_>, path: &std::path::Path) -> PyResult<String> {
+    path.to_str().map(str::to_string).ok_or_else(|| {
+        scenario_error(
+            py,
+            format!("{}: the path is not valid UTF-8", path.display()),
+            None,
+            "the path is not valid UTF-8".into(),
+        )
+    })
 }
 
 /// `KEY=VALUE` as `--set` takes it, from a key and a TOML value.
@@ -83,24 +118,69 @@ pub(crate) fn assignment(py: Python<'_>, key: &str, value: &toml::Value) -> PyRe
 
 #[pymethods]
 impl PyScenario {
-    /// Loads a built-in scenario by name (`"circle"`, `"stretches"`) or a TOML file by path.
+    /// A built-in scenario by name or a TOML file: a `str` is a built-in name unless it looks
+    /// like a path (as the CLI reads it: `"circle"`, `"scenarios/circle.toml"`); any other
+    /// path-like (`pathlib.Path`) is always a file, even when it is named like a built-in.
     ///
     /// # Errors
-    /// `ScenarioError` for an unknown name, an unreadable file or any bad key or value.
+    /// `ScenarioError` for an unknown name, an unreadable file or any bad key or value;
+    /// `TypeError` for an argument that is neither a str nor a path.
     #[staticmethod]
-    fn load(py: Python<'_>, name_or_path: PathBuf) -> PyResult<Self> {
-        let Some(spec) = name_or_path.to_str() else {
-            return Err(scenario_error(
-                py,
-                format!("{}: the path is not valid UTF-8", name_or_path.display()),
-                None,
-                "the path is not valid UTF-8".into(),
-            ));
-        };
-        let spec = spec.to_string();
-        let source = py.detach(move || catch(move || load::read_source(&spec)))?;
-        let source = source.map_err(|e| from_load(py, e))?;
-        Self::parse(py, source.name, source.text, Vec::new())
+    fn load(py: Python<'_>, name_or_path: &Bound<'_, PyAny>) -> PyResult<Self> {
+        if let Ok(spec) = name_or_path.cast::<PyString>() {
+            let spec: String = spec.extract()?;
+            return Self::read(py, move || load::read_source(&spec));
+        }
+        Self::read_file(py, name_or_path.extract()?)
+    }
+
+    /// The built-in scenario `name` (`"circle"`, `quadctl.BUILTIN_SCENARIOS`), never a file.
+    ///
+    /// # Errors
+    /// `ScenarioError` (key None) listing the built-in names for an unknown name.
+    #[staticmethod]
+    fn builtin(py: Python<'_>, name: String) -> PyResult<Self> {
+        Self::read(py, move || load::read_builtin(&name))
+    }
+
+    /// The scenario file at `path` (a str or a path-like), always a file, even when it is
+    /// named like a built-in.
+    ///
+    /// # Errors
+    /// `ScenarioError` for an unreadable file or any bad key or value.
+    #[staticmethod]
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
+        Self::read_file(py, path)
+    }
+
+    /// The value at a dotted key in the spelling of `--set` (`"plant.mass_scale"`,
+    /// `"disturbance[0].value"`, `"plant"` for the whole table as a dict), every default
+    /// filled in, as a bool, int, float, str, list or dict.
+    ///
+    /// # Errors
+    /// `KeyError` naming the key when the scenario has no value there.
+    fn __getitem__<'py>(&self, py: Python<'py>, key: &str) -> PyResult<Bound<'py, PyAny>> {
+        let doc = self.document()?;
+        match load::value_at(&doc, key.trim()) {
+            Some(v) => values::to_python(py, v),
+            None => Err(PyKeyError::new_err(format!(
+                "{key}: not a key of this scenario (a dotted key path as --set takes it, e.g. \
+                 plant.mass_scale or disturbance[0].value)"
+            ))),
+        }
+    }
+
+    /// Whether the scenario has a value at the dotted key `key` (see `__getitem__`).
+    fn __contains__(&self, key: &str) -> PyResult<bool> {
+        Ok(load::value_at(&self.document()?, key.trim()).is_some())
+    }
+
+    /// The scenario as a nested dict, every default filled in (what `to_toml` writes).
+    ///
+    /// # Errors
+    /// `RuntimeError` if the scenario cannot be serialised (not expected).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        values::to_python(py, &self.document()?)
     }
 
     /// A new scenario with the values of `values` (dotted key path → value) set, as the CLI's

@@ -1,4 +1,5 @@
-//! Python values as TOML values, for `Scenario.with_values`.
+//! Python values as TOML values, for `Scenario.with_values`, and back, for `Scenario[key]` and
+//! `Scenario.to_dict()`.
 //!
 //! Python is typed, so nothing is guessed: `"1.3"` stays a string (and the scenario then says
 //! that a number is expected), `True` a boolean, `[0, 0]` an array. A value that has no TOML form
@@ -86,6 +87,35 @@ fn to_toml_at(key: &str, obj: &Bound<'_, PyAny>, depth: usize) -> PyResult<toml:
         "must be a bool, int, float, str, list, tuple or dict",
         obj,
     ))
+}
+
+/// The Python value of a TOML value: bool, int, float, str, list or dict (a date-time, which
+/// no scenario key takes, as its TOML text).
+///
+/// # Errors
+/// Python's, if an object cannot be made (out of memory).
+pub fn to_python<'py>(py: Python<'py>, value: &toml::Value) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match value {
+        toml::Value::Boolean(b) => PyBool::new(py, *b).to_owned().into_any(),
+        toml::Value::Integer(i) => i.into_pyobject(py)?.into_any(),
+        toml::Value::Float(x) => PyFloat::new(py, *x).into_any(),
+        toml::Value::String(s) => PyString::new(py, s).into_any(),
+        toml::Value::Datetime(d) => PyString::new(py, &d.to_string()).into_any(),
+        toml::Value::Array(items) => {
+            let list = PyList::empty(py);
+            for item in items {
+                list.append(to_python(py, item)?)?;
+            }
+            list.into_any()
+        }
+        toml::Value::Table(table) => {
+            let dict = PyDict::new(py);
+            for (k, v) in table {
+                dict.set_item(k, to_python(py, v)?)?;
+            }
+            dict.into_any()
+        }
+    })
 }
 
 fn array<'py>(

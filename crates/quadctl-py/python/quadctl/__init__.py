@@ -3,21 +3,22 @@
 The same scenarios, keys, errors and results as the ``quadctl`` command::
 
     import quadctl
-    sc = quadctl.Scenario.load("circle")              # built-in name or path to a TOML file
+    sc = quadctl.Scenario.builtin("circle")           # or Scenario.from_file(path), Scenario.load
     sc = sc.with_values({"plant.mass_scale": 1.3})    # same keys and errors as --set
+    sc["plant.mass_scale"], sc.to_dict()              # read access: 1.3, the nested dict
     run = quadctl.run(sc, controller="mpc-hinf")      # releases the GIL while it runs
-    run.termination                                   # {"kind": "completed"} or with reason, t_s
+    run.termination.kind                              # "completed", "diverged", "controller_error"
     run.metrics["ise"]["x"]                           # metrics.json as a dict
     run.trace["x_m"]                                  # numpy arrays by trace.csv column
-    run.trace_frame()                                 # a pandas DataFrame (needs pandas)
+    run.to_pandas()                                   # a pandas DataFrame (needs pandas)
     camp = quadctl.Campaign.load("paper-mc")          # built-in name or campaign file path
-    res = camp.run(jobs=2)                            # rayon inside, GIL released
-    res.rows["ise_x"], res.summary                    # runs.csv columns, summary.json
+    res = camp.run()                                  # every core (jobs=2: two), GIL released
+    res.rows["ise_x"], res.summary, res.to_pandas()   # runs.csv columns, summary.json
     res = camp.run_ray(address=None, chunk=250)       # the same on Ray (pip install quadctl[ray])
 
 A bad key or value raises :class:`ScenarioError` (a ``ValueError``) with ``key`` and ``rule``;
-a bad campaign file :class:`CampaignFileError` (a ``ValueError``); a Rust panic (a bug) comes
-back as ``RuntimeError``.
+a bad campaign file :class:`CampaignFileError` (a ``ValueError``) with ``key``; a Rust panic (a
+bug) comes back as ``RuntimeError``. ``run.termination`` is a :class:`Termination`.
 """
 
 from ._quadctl import (
@@ -32,6 +33,7 @@ from ._quadctl import (
     __version__,
     run,
 )
+from ._results import Termination
 
 __all__ = [
     "BUILTIN_SCENARIOS",
@@ -42,6 +44,7 @@ __all__ = [
     "Run",
     "Scenario",
     "ScenarioError",
+    "Termination",
     "__version__",
     "run",
 ]

@@ -6,10 +6,12 @@ from typing import Any, Callable, Dict, List, Mapping, Optional, Tuple, Union
 import numpy as np
 import numpy.typing as npt
 
+from ._results import Termination
+
 __version__: str
 #: The columns of ``trace.csv`` (and the keys of ``Run.trace``), in order.
 TRACE_COLUMNS: List[str]
-#: The names ``Scenario.load`` accepts besides paths.
+#: The names ``Scenario.builtin`` (and ``Scenario.load`` given a str) accepts.
 BUILTIN_SCENARIOS: List[str]
 
 class ScenarioError(ValueError):
@@ -26,10 +28,33 @@ class Scenario:
 
     @staticmethod
     def load(name_or_path: Union[str, "os.PathLike[str]"]) -> "Scenario":
-        """A built-in scenario by name (``"circle"``, ``"stretches"``) or a TOML file by path.
+        """A built-in scenario by name (``"circle"``) or a TOML file by path.
 
-        Raises ScenarioError for an unknown name, an unreadable file or a bad key or value.
+        A ``str`` is a built-in name unless it looks like a path (``/``, ``\\`` or ``.toml``)
+        or no built-in has that name; a ``pathlib.Path`` (any other path-like) is always a file,
+        even when it is named like a built-in. Raises ScenarioError for an unknown name, an
+        unreadable file or a bad key or value.
         """
+    @staticmethod
+    def builtin(name: str) -> "Scenario":
+        """The built-in scenario ``name`` (``BUILTIN_SCENARIOS``), never a file.
+
+        Raises ScenarioError (``key`` None) listing the built-in names for an unknown name.
+        """
+    @staticmethod
+    def from_file(path: Union[str, "os.PathLike[str]"]) -> "Scenario":
+        """The scenario file at ``path``, always a file (even one named like a built-in).
+
+        Raises ScenarioError for an unreadable file or a bad key or value.
+        """
+    def __getitem__(self, key: str) -> Any:
+        """The value at a dotted key as ``--set`` spells it (``"plant.mass_scale"``,
+        ``"disturbance[0].value"``; ``"plant"`` gives the table as a dict), every default
+        filled in: bool, int, float, str, list or dict. KeyError naming the key if absent."""
+    def __contains__(self, key: str) -> bool:
+        """Whether the scenario has a value at the dotted key ``key``."""
+    def to_dict(self) -> Dict[str, Any]:
+        """The scenario as a nested dict, every default filled in (what ``to_toml`` writes)."""
     def with_values(self, values: Mapping[str, Any]) -> "Scenario":
         """A new scenario with ``{dotted key: value}`` set as ``--set KEY=VALUE`` would.
 
@@ -52,9 +77,12 @@ class Scenario:
 class Run:
     """The result of :func:`run`."""
 
-    #: ``{"kind": "completed"}``, or ``{"kind": "diverged", "reason": "tilt" | "position" |
-    #: "non_finite", "t_s": float, "detail": str}``.
-    termination: Dict[str, Any]
+    #: How the run ended: ``kind`` ``"completed"``, ``"diverged"`` (with ``reason`` ``"tilt"``
+    #: | ``"position"`` | ``"non_finite"``, ``t_s``, ``detail``) or ``"controller_error"``
+    #: (with ``t_s``, ``detail``). Also reads as the dict of ``metrics.json``
+    #: (``termination["kind"]``, ``== {"kind": "completed"}``) and equals its kind
+    #: (``== "completed"``).
+    termination: Termination
     #: The contents of ``metrics.json`` (``metrics["ise"]["x"]``; termination included):
     #: reproducible, the same as the CLI's bit for bit.
     metrics: Dict[str, Any]
@@ -67,8 +95,11 @@ class Run:
     trace: Dict[str, npt.NDArray[np.float64]]
     #: The scenario as run (with the ``controller`` given to ``run``).
     scenario: Scenario
+    def to_pandas(self) -> Any:
+        """The trace as a ``pandas.DataFrame`` (columns in ``trace.csv`` order); pandas is
+        imported on this call, ImportError saying how to install it if it is missing."""
     def trace_frame(self) -> Any:
-        """The trace as a ``pandas.DataFrame``; ImportError if pandas is not installed."""
+        """The same as ``to_pandas`` (its first name)."""
 
 def run(scenario: Scenario, controller: Optional[str] = None) -> Run:
     """Runs ``scenario`` (with ``controller.kind = controller`` if given), GIL released.
@@ -79,6 +110,11 @@ def run(scenario: Scenario, controller: Optional[str] = None) -> Run:
 
 class CampaignFileError(ValueError):
     """A campaign file that cannot be loaded; the message names the file and the key."""
+
+    #: The dotted key the error names: a key of the campaign file (``campaign.runs``,
+    #: ``campaign.controllers[1]``, ``vary[0].low``) or a scenario key (the varied
+    #: ``plant.mass_scale``); None for a file that cannot be read or is not TOML.
+    key: Optional[str]
 
 class CampaignResult:
     """The result of ``Campaign.run`` / ``Campaign.run_ray``."""
@@ -95,6 +131,9 @@ class CampaignResult:
     def runs_csv(self) -> str:
         """The text of ``runs.csv`` as ``quadctl campaign`` writes it."""
     def __len__(self) -> int: ...
+    def to_pandas(self) -> Any:
+        """``rows`` as a ``pandas.DataFrame`` (``runs.csv`` columns, one row per run); pandas
+        is imported on this call, ImportError saying how to install it if it is missing."""
 
 class Campaign:
     """A loaded, checked campaign (docs/campaign.md). Immutable; picklable."""
@@ -120,13 +159,14 @@ class Campaign:
     def varied_keys(self) -> List[str]: ...
     def run(
         self,
-        jobs: int = 0,
+        jobs: Optional[int] = None,
         progress: Optional[Callable[[int, int], Any]] = None,
         start: int = 0,
         stop: Optional[int] = None,
     ) -> CampaignResult:
-        """Draws ``start`` … ``stop − 1`` (default all) on ``jobs`` threads (0: every core), GIL
-        released; ``progress(done_runs, total_runs)`` is called from this thread."""
+        """Draws ``start`` … ``stop − 1`` (default all) on ``jobs`` threads (None, the default,
+        or 0: every core), GIL released; ``progress(done_runs, total_runs)`` is called from
+        this thread."""
     def run_ray(
         self,
         address: Optional[str] = None,

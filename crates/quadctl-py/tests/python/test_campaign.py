@@ -124,3 +124,46 @@ def test_a_campaign_pickles(small_file, small_result):
     assert back.run(jobs=2, stop=1).runs_csv() == quadctl.Campaign.load(small_file).run(
         jobs=2, stop=1
     ).runs_csv()
+
+
+def test_jobs_none_is_every_core_and_the_default(small_file, small_result):
+    camp = quadctl.Campaign.load(small_file)
+    assert camp.run().runs_csv() == small_result.runs_csv()
+    assert camp.run(jobs=None, stop=2).runs_csv() == camp.run(jobs=1, stop=2).runs_csv()
+    assert camp._run_chunk(0, 2, jobs=None) == camp._run_chunk(0, 2)
+    import inspect
+
+    assert inspect.signature(camp.run).parameters["jobs"].default is None
+
+
+@pytest.mark.parametrize(
+    "old,new,key",
+    [
+        ("runs = 6", "runs = 0", "campaign.runs"),
+        ('name = "small"', 'name = ""', "campaign.name"),
+        ('"backstepping"]', '"backsteping"]', "campaign.controllers[1]"),
+        ('dist = "uniform"', 'dist = "beta"', "plant.mass_scale"),
+        ("high = 1.3", "high = 1.3\nhihg = 2", "vary[0].hihg"),
+        ("low = 0.7", "low = -1.0", "plant.mass_scale"),
+        ('key = "disturbance[0].value"', 'key = "disturbance[7].value"', "disturbance[7].value"),
+        ("seed = 7", 'seed = "seven"', "campaign.seed"),
+    ],
+)
+def test_campaign_file_error_key_is_the_key_it_names(tmp_path, old, new, key):
+    text = small(tmp_path).read_text()
+    assert old in text
+    with pytest.raises(quadctl.CampaignFileError) as info:
+        quadctl.Campaign.from_text("bad.toml", text.replace(old, new, 1))
+    assert info.value.key == key
+    assert key.split(".")[-1].split("[")[0] in str(info.value)
+
+
+def test_campaign_file_error_key_is_none_for_the_file_as_a_whole(tmp_path):
+    for load in [
+        lambda: quadctl.Campaign.load("no-such-campaign"),
+        lambda: quadctl.Campaign.load(tmp_path / "missing.toml"),
+        lambda: quadctl.Campaign.from_text("bad.toml", "[campaign\n"),
+    ]:
+        with pytest.raises(quadctl.CampaignFileError) as info:
+            load()
+        assert info.value.key is None

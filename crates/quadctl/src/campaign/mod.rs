@@ -8,7 +8,8 @@
 //! - [`spec`] (feature `toml`): the campaign file's tables and their validation;
 //! - [`runner`] (feature `toml`): [`Campaign`], loaded and checked against its bases, run over
 //!   a range of draws in parallel into [`RunRow`]s; [`csv_line`]: a row as a `runs.csv` line and
-//!   back; [`summary`]: `summary.json` from the rows; [`builtin`]: the built-in campaigns.
+//!   back; [`summary`]: `summary.json` from the rows; [`builtin`]: the built-in campaigns;
+//!   `error_key`: the dotted key a [`CampaignError`] names ([`CampaignError::key`]).
 
 #![deny(missing_docs)]
 
@@ -17,6 +18,8 @@ pub mod builtin;
 #[cfg(feature = "toml")]
 pub mod csv_line;
 pub mod draws;
+#[cfg(feature = "toml")]
+mod error_key;
 #[cfg(feature = "toml")]
 pub mod runner;
 #[cfg(feature = "toml")]

@@ -189,8 +189,13 @@ pub struct VaryTable {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum SpecError {
     /// Not TOML, or not the campaign file's shape (the message names the key).
-    #[error("{0}")]
-    Parse(String),
+    #[error("{message}")]
+    Parse {
+        /// toml's message (names the key and the line).
+        message: String,
+        /// The dotted key of a shape error (`vary[0].dsit`), `None` for text that is not TOML.
+        key: Option<String>,
+    },
     /// `campaign.name` is empty.
     #[error("campaign.name: must not be empty")]
     EmptyName,
@@ -326,7 +331,10 @@ impl CampaignFile {
     /// # Errors
     /// [`SpecError::Parse`] with toml's message, which names the key and the line.
     pub fn from_toml(text: &str) -> Result<Self, SpecError> {
-        toml::from_str(text).map_err(|e| SpecError::Parse(e.to_string().trim_end().to_string()))
+        toml::from_str(text).map_err(|e| SpecError::Parse {
+            message: e.to_string().trim_end().to_string(),
+            key: super::error_key::shape_error_key(text),
+        })
     }
 
     /// Checks every rule that does not need the scenario and returns the campaign ready to draw.

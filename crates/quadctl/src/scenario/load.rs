@@ -101,6 +101,7 @@ fn at_key(source: &str, key: &str, rule: impl Into<String>) -> LoadError {
 }
 
 /// A scenario's text and a name for messages.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Source {
     /// `circle (built-in)` or the file path.
     pub name: String,
@@ -108,7 +109,8 @@ pub struct Source {
     pub text: String,
 }
 
-/// Finds `spec`: a built-in scenario name, or a path to a TOML file.
+/// Finds `spec`: a built-in scenario name, or a path to a TOML file ([`read_builtin`] for a
+/// word that names a built-in and is not a path, else [`read_file`]).
 ///
 /// # Errors
 /// A [`LoadError`] naming `spec` when it is neither a built-in name nor a readable regular file
@@ -116,11 +118,8 @@ pub struct Source {
 pub fn read_source(spec: &str) -> Result<Source, LoadError> {
     let looks_like_path = spec.contains('/') || spec.contains('\\') || spec.ends_with(".toml");
     if !looks_like_path {
-        if let Some(text) = builtin::find(spec) {
-            return Ok(Source {
-                name: format!("{spec} (built-in)"),
-                text: text.to_string(),
-            });
+        if let Ok(source) = read_builtin(spec) {
+            return Ok(source);
         }
         if !Path::new(spec).exists() {
             return Err(error(
@@ -132,10 +131,40 @@ pub fn read_source(spec: &str) -> Result<Source, LoadError> {
             ));
         }
     }
-    let bytes = read_bounded(spec)?;
+    read_file(spec)
+}
+
+/// The built-in scenario `name` (never a file, whatever the working directory holds).
+///
+/// # Errors
+/// A [`LoadError`] naming `name`, listing the built-in names, when there is none of that name.
+pub fn read_builtin(name: &str) -> Result<Source, LoadError> {
+    builtin::find(name)
+        .map(|text| Source {
+            name: format!("{name} (built-in)"),
+            text: text.to_string(),
+        })
+        .ok_or_else(|| {
+            error(
+                name,
+                format!(
+                    "no built-in scenario of that name (built-in: {})",
+                    builtin::names()
+                ),
+            )
+        })
+}
+
+/// The scenario file at `path` (always a file, even when `path` is also a built-in name).
+///
+/// # Errors
+/// A [`LoadError`] naming `path` when it is not a readable regular file of at most 16 MiB, or
+/// the file is not valid UTF-8.
+pub fn read_file(path: &str) -> Result<Source, LoadError> {
+    let bytes = read_bounded(path)?;
     let text = String::from_utf8(bytes).map_err(|e| {
         error(
-            spec,
+            path,
             format!(
                 "the file is not valid UTF-8 (first bad byte at offset {})",
                 e.utf8_error().valid_up_to()
@@ -143,7 +172,7 @@ pub fn read_source(spec: &str) -> Result<Source, LoadError> {
         )
     })?;
     Ok(Source {
-        name: spec.to_string(),
+        name: path.to_string(),
         text,
     })
 }
@@ -305,7 +334,7 @@ fn apply_set(doc: &mut toml::Table, assignment: &str) -> Result<(), LoadError> {
 }
 
 /// The dotted path of a deserialisation error, in the spelling of the scenario file.
-fn key_of(path: &serde_path_to_error::Path) -> String {
+pub(crate) fn key_of(path: &serde_path_to_error::Path) -> String {
     let mut out = String::new();
     for seg in path.iter() {
         match seg {
@@ -424,8 +453,11 @@ impl Scenario {
     }
 }
 
-/// The value of the document at the dotted key `key` (`plant`, `disturbance[0].value`).
-fn value_at<'a>(doc: &'a toml::Value, key: &str) -> Option<&'a toml::Value> {
+/// The value of the document at the dotted key `key` in the spelling of `--set` (`plant`,
+/// `plant.mass_scale`, `disturbance[0].value` or `disturbance.0.value`); `None` when there is
+/// no such value or `key` is not a dotted key path. Python's `Scenario[key]` reads a scenario
+/// through it.
+pub fn value_at<'a>(doc: &'a toml::Value, key: &str) -> Option<&'a toml::Value> {
     parse_key_path(key)?
         .iter()
         .try_fold(doc, |v, seg| match seg {
@@ -489,6 +521,47 @@ fn normalise(key: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_builtin_and_a_file_are_read_by_their_own_function() {
+        let c = read_builtin("circle").unwrap();
+        assert_eq!(c.name, "circle (built-in)");
+        assert_eq!(c.text, read_source("circle").unwrap().text);
+        let e = read_builtin("circel").unwrap_err();
+        assert!(
+            e.message.contains("no built-in scenario of that name"),
+            "{e}"
+        );
+        assert_eq!(e.key(), None);
+        // A file, even one named like a built-in: `circle` is no file here.
+        let e = read_file("circle").unwrap_err();
+        assert!(e.message.contains("cannot read the file"), "{e}");
+        let dir = std::env::temp_dir().join(format!("quadctl-load-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("circle");
+        let text = read_builtin("stretches").unwrap().text;
+        std::fs::write(&file, &text).unwrap();
+        let f = read_file(file.to_str().unwrap()).unwrap();
+        assert_eq!(
+            (f.name.as_str(), f.text.as_str()),
+            (file.to_str().unwrap(), text.as_str())
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn value_at_reads_a_dotted_key_with_indices() {
+        let s = load("stretches", &["disturbance[1].value=0.25".to_string()]).unwrap();
+        let doc = toml::Value::try_from(s.resolved()).unwrap();
+        let v = |k| value_at(&doc, k).cloned();
+        assert_eq!(v("plant.mass_scale"), Some(toml::Value::Float(1.0)));
+        assert_eq!(v("disturbance[1].value"), Some(toml::Value::Float(0.25)));
+        assert_eq!(v("disturbance.1.value"), v("disturbance[1].value"));
+        assert!(v("plant").is_some_and(|p| p.is_table()));
+        assert_eq!(v("plant.mass_scael"), None);
+        assert_eq!(v("disturbance[99].value"), None);
+        assert_eq!(v("plant..mass_scale"), None);
+    }
 
     #[test]
     fn with_values_edits_a_typed_scenario_as_set_would() {

@@ -68,7 +68,7 @@ pub(super) fn shape_error_key(text: &str) -> Option<String> {
 
 #[cfg(test)]
 mod tests {
-    use crate::campaign::Campaign;
+    use crate::campaign::{Campaign, CampaignError};
 
     const FILE: &str = r#"
 [campaign]
@@ -85,12 +85,16 @@ low = 0.7
 high = 1.3
 "#;
 
+    fn refused(loaded: Result<Campaign, CampaignError>) -> CampaignError {
+        match loaded {
+            Ok(_) => panic!("the campaign was accepted"),
+            Err(e) => e,
+        }
+    }
+
     fn key_of(from: &str, to: &str) -> Option<String> {
         assert!(FILE.contains(from), "{from}");
-        Campaign::from_text("k.toml", &FILE.replacen(from, to, 1))
-            .err()
-            .expect("refused")
-            .key()
+        refused(Campaign::from_text("k.toml", &FILE.replacen(from, to, 1))).key()
     }
 
     #[test]
@@ -117,9 +121,6 @@ high = 1.3
         assert_eq!(key_of("low = 0.7", "lwo = 0.7"), k("vary[0].lwo"));
         // Not TOML, an unreadable file: no key.
         assert_eq!(key_of("runs = 4", "runs = = 4"), None);
-        assert_eq!(
-            Campaign::load("/nonexistent/c.toml").err().unwrap().key(),
-            None
-        );
+        assert_eq!(refused(Campaign::load("/nonexistent/c.toml")).key(), None);
     }
 }

@@ -8,6 +8,7 @@
 mod campaign;
 mod controller;
 mod error;
+mod frame;
 mod guard;
 mod rows;
 mod run;

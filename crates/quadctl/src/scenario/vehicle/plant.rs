@@ -1,0 +1,349 @@
+//! `[plant]`: the simulated vehicle's uncertainty (S8), its kind and that kind's keys, read
+//! through the union of both kinds' keys ([`PlantRaw`]).
+
+use super::VehicleConfig;
+use crate::error::{check, ConfigError, Rule};
+use crate::model::allocation::Allocator;
+use crate::model::rotors::RotorPlant;
+use crate::model::{
+    ActuatorLimits, Plant, PlantKind, PlantModel, PlantParams, RotorVehicle, VehicleParams,
+};
+use nalgebra::Vector3;
+
+/// `plant.actuator` (kept for files written before `plant.kind`; `ideal` is the only value).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "lowercase"))]
+pub enum ActuatorKind {
+    /// Thrust and body torques applied directly, clamped (S9).
+    #[default]
+    Ideal,
+}
+
+/// The keys of `plant.kind`: one variant per kind, each with only its own keys.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+#[cfg_attr(feature = "serde", serde(tag = "kind", rename_all = "snake_case"))]
+pub enum PlantModelConfig {
+    /// The rigid body driven through the clamped actuator (S7–S9).
+    Ideal {
+        /// Actuator model.
+        actuator: ActuatorKind,
+        /// Lowest thrust \[N\].
+        thrust_min_n: f64,
+        /// Highest thrust \[N\].
+        thrust_max_n: f64,
+        /// Body torque limits [N·m].
+        torque_max_n_m: [f64; 3],
+    },
+    /// Four rotors with motors and aerodynamics (S24–S27).
+    Rotors {
+        /// The aerodynamic terms of (S25) (default true).
+        aero: bool,
+        /// Scale of the plant's k_η and k_m (a thrust-coefficient mismatch; default 1).
+        coefficient_scale: f64,
+    },
+}
+
+impl PlantModelConfig {
+    /// The ideal plant with the paper's actuator box (S9).
+    pub fn ideal() -> Self {
+        let a = ActuatorLimits::default();
+        PlantModelConfig::Ideal {
+            actuator: ActuatorKind::Ideal,
+            thrust_min_n: a.thrust_min,
+            thrust_max_n: a.thrust_max,
+            torque_max_n_m: a.torque_max.into(),
+        }
+    }
+
+    /// The rotor plant with aerodynamics on and nominal coefficients.
+    pub fn rotors() -> Self {
+        PlantModelConfig::Rotors {
+            aero: true,
+            coefficient_scale: 1.0,
+        }
+    }
+
+    /// Which kind.
+    pub fn kind(&self) -> PlantKind {
+        match self {
+            PlantModelConfig::Ideal { .. } => PlantKind::Ideal,
+            PlantModelConfig::Rotors { .. } => PlantKind::Rotors,
+        }
+    }
+}
+
+/// `[plant]`: the simulated vehicle's uncertainty (S8) and its kind.
+#[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(try_from = "PlantRaw"))]
+pub struct PlantConfig {
+    /// 1 + δm.
+    pub mass_scale: f64,
+    /// 1 + δJ.
+    pub inertia_scale: f64,
+    /// [Ixy, Ixz, Iyz] [kg·m²].
+    pub cross_inertia_kg_m2: [f64; 3],
+    /// `kind` and its keys.
+    #[cfg_attr(feature = "serde", serde(flatten))]
+    pub model: PlantModelConfig,
+}
+
+impl Default for PlantConfig {
+    fn default() -> Self {
+        Self {
+            mass_scale: 1.0,
+            inertia_scale: 1.0,
+            cross_inertia_kg_m2: [2.0e-4, 4.0e-4, 3.0e-4],
+            model: PlantModelConfig::ideal(),
+        }
+    }
+}
+
+/// `[plant]` as the union of both kinds' keys.
+#[cfg(feature = "serde")]
+#[derive(serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+#[doc(hidden)]
+pub struct PlantRaw {
+    mass_scale: Option<f64>,
+    inertia_scale: Option<f64>,
+    cross_inertia_kg_m2: Option<[f64; 3]>,
+    actuator: Option<ActuatorKind>,
+    thrust_min_n: Option<f64>,
+    thrust_max_n: Option<f64>,
+    torque_max_n_m: Option<[f64; 3]>,
+    aero: Option<bool>,
+    coefficient_scale: Option<f64>,
+    kind: Option<PlantKind>,
+}
+
+/// A key of `[plant]` that its kind does not take.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlantKindError(String);
+
+impl std::fmt::Display for PlantKindError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl TryFrom<PlantRaw> for PlantConfig {
+    type Error = PlantKindError;
+
+    fn try_from(r: PlantRaw) -> Result<Self, PlantKindError> {
+        let d = PlantConfig::default();
+        let kind = r.kind.unwrap_or_default();
+        let (name, other, takes) = match kind {
+            PlantKind::Ideal => (
+                "ideal",
+                [
+                    ("aero", r.aero.is_some()),
+                    ("coefficient_scale", r.coefficient_scale.is_some()),
+                ]
+                .to_vec(),
+                "`actuator`, `thrust_min_n`, `thrust_max_n`, `torque_max_n_m`",
+            ),
+            PlantKind::Rotors => (
+                "rotors",
+                [
+                    ("actuator", r.actuator.is_some()),
+                    ("thrust_min_n", r.thrust_min_n.is_some()),
+                    ("thrust_max_n", r.thrust_max_n.is_some()),
+                    ("torque_max_n_m", r.torque_max_n_m.is_some()),
+                ]
+                .to_vec(),
+                "`aero`, `coefficient_scale`",
+            ),
+        };
+        if let Some((key, _)) = other.iter().find(|(_, given)| *given) {
+            return Err(PlantKindError(format!(
+                "`{key}` is not a key of a plant of kind \"{name}\" (besides `kind`, \
+                 `mass_scale`, `inertia_scale`, `cross_inertia_kg_m2` it takes {takes})"
+            )));
+        }
+        let model = match (kind, PlantModelConfig::ideal()) {
+            (
+                PlantKind::Ideal,
+                PlantModelConfig::Ideal {
+                    thrust_min_n,
+                    thrust_max_n,
+                    torque_max_n_m,
+                    ..
+                },
+            ) => PlantModelConfig::Ideal {
+                actuator: r.actuator.unwrap_or_default(),
+                thrust_min_n: r.thrust_min_n.unwrap_or(thrust_min_n),
+                thrust_max_n: r.thrust_max_n.unwrap_or(thrust_max_n),
+                torque_max_n_m: r.torque_max_n_m.unwrap_or(torque_max_n_m),
+            },
+            _ => PlantModelConfig::Rotors {
+                aero: r.aero.unwrap_or(true),
+                coefficient_scale: r.coefficient_scale.unwrap_or(1.0),
+            },
+        };
+        Ok(PlantConfig {
+            mass_scale: r.mass_scale.unwrap_or(d.mass_scale),
+            inertia_scale: r.inertia_scale.unwrap_or(d.inertia_scale),
+            cross_inertia_kg_m2: r.cross_inertia_kg_m2.unwrap_or(d.cross_inertia_kg_m2),
+            model,
+        })
+    }
+}
+
+impl PlantConfig {
+    /// Which plant.
+    pub fn kind(&self) -> PlantKind {
+        self.model.kind()
+    }
+
+    /// The validated plant parameters for the nominal `vehicle`.
+    ///
+    /// # Errors
+    /// A scale or cross term out of range (S8), with its key.
+    pub fn params(&self, vehicle: &VehicleParams) -> Result<PlantParams, ConfigError> {
+        PlantParams::new(
+            vehicle,
+            self.mass_scale,
+            self.inertia_scale,
+            self.cross_inertia_kg_m2,
+        )
+    }
+
+    /// The validated actuator limits of an ideal plant (the paper's box on a rotor plant,
+    /// which has none).
+    ///
+    /// # Errors
+    /// A limit that is not finite, a minimum not below the maximum, a torque limit ≤ 0.
+    pub fn actuator(&self) -> Result<ActuatorLimits, ConfigError> {
+        match self.model {
+            PlantModelConfig::Ideal {
+                thrust_min_n,
+                thrust_max_n,
+                torque_max_n_m,
+                ..
+            } => {
+                let a = ActuatorLimits {
+                    thrust_min: thrust_min_n,
+                    thrust_max: thrust_max_n,
+                    torque_max: Vector3::from(torque_max_n_m),
+                };
+                a.validate()?;
+                Ok(a)
+            }
+            PlantModelConfig::Rotors { .. } => Ok(ActuatorLimits::default()),
+        }
+    }
+
+    /// The plant model of this table for the nominal `vehicle` table: the ideal plant with its
+    /// actuator, or the rotor plant with its allocation (from the nominal rotors, S27).
+    ///
+    /// # Errors
+    /// Any bad value of `[plant]` or `[vehicle]`, with its key; a rotor key of `[vehicle]` on
+    /// an ideal plant.
+    pub fn build(&self, vehicle: &VehicleConfig) -> Result<PlantModel, ConfigError> {
+        let body = self.params(&vehicle.params()?)?;
+        match self.model {
+            PlantModelConfig::Ideal { .. } => {
+                if let Some(key) = vehicle.first_given_rotor_key() {
+                    return Err(ConfigError::new(
+                        format!("vehicle.{key}"),
+                        Rule::Other(
+                            "is a rotor key, valid only with plant.kind = \"rotors\"".into(),
+                        ),
+                    ));
+                }
+                Ok(PlantModel::Ideal {
+                    plant: Plant::new(body),
+                    actuator: self.actuator()?,
+                })
+            }
+            PlantModelConfig::Rotors {
+                aero,
+                coefficient_scale,
+            } => {
+                let rotors = vehicle.rotor_params()?;
+                check::finite("plant.coefficient_scale", coefficient_scale)?;
+                Ok(PlantModel::Rotors(RotorVehicle {
+                    plant: RotorPlant::new(body, &rotors, coefficient_scale, aero)?,
+                    allocator: Allocator::from_rotors(&rotors, vehicle.allocation())?,
+                }))
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotor_keys_on_an_ideal_plant_and_bad_rotors_are_refused() {
+        let mut v = VehicleConfig {
+            motor_tau_s: Some(0.01),
+            ..VehicleConfig::default()
+        };
+        let e = PlantConfig::default().build(&v).unwrap_err();
+        assert_eq!(e.key, "vehicle.motor_tau_s");
+        let rotors = PlantConfig {
+            model: PlantModelConfig::rotors(),
+            ..PlantConfig::default()
+        };
+        assert!(rotors.build(&v).is_ok());
+        v.motor_tau_s = Some(-0.01);
+        assert_eq!(rotors.build(&v).unwrap_err().key, "vehicle.motor_tau_s");
+        v.motor_tau_s = None;
+        v.rotor_speed_min_rad_s = Some(1500.0);
+        assert!(rotors
+            .build(&v)
+            .unwrap_err()
+            .key
+            .starts_with("vehicle.rotor_speed"));
+        v.rotor_speed_min_rad_s = None;
+        v.k_d = Some(f64::NAN);
+        assert_eq!(rotors.build(&v).unwrap_err().key, "vehicle.k_d");
+        v.k_d = None;
+        v.rotor_positions_m = Some([[0.2, 0.0, 0.0]; 4]);
+        assert_eq!(
+            rotors.build(&v).unwrap_err().key,
+            "vehicle.rotor_positions_m"
+        );
+        // Four rotors on a line: A is singular.
+        v.rotor_positions_m = Some([
+            [0.1, 0.0, 0.0],
+            [0.2, 0.0, 0.0],
+            [-0.1, 0.0, 0.0],
+            [-0.2, 0.0, 0.0],
+        ]);
+        assert_eq!(
+            rotors.build(&v).unwrap_err().key,
+            "vehicle.rotor_positions_m"
+        );
+    }
+
+    #[cfg(feature = "toml")]
+    #[test]
+    fn keys_of_the_other_plant_kind_are_refused() {
+        let parse = |text: &str| toml::from_str::<PlantConfig>(text);
+        assert!(parse("kind = \"rotors\"\naero = false").is_ok());
+        let e = parse("kind = \"rotors\"\nthrust_max_n = 10.0").unwrap_err();
+        assert!(e.to_string().contains("`thrust_max_n` is not a key"), "{e}");
+        let e = parse("coefficient_scale = 1.1").unwrap_err();
+        assert!(e.to_string().contains("`coefficient_scale`"), "{e}");
+        let ideal = parse("thrust_max_n = 10.0").unwrap();
+        assert_eq!(ideal.actuator().unwrap().thrust_max, 10.0);
+        // Round trip through TOML.
+        let text = toml::to_string(&PlantConfig {
+            model: PlantModelConfig::rotors(),
+            ..PlantConfig::default()
+        })
+        .unwrap();
+        assert_eq!(parse(&text).unwrap().kind(), PlantKind::Rotors);
+        assert_eq!(
+            parse(&toml::to_string(&PlantConfig::default()).unwrap()).unwrap(),
+            PlantConfig::default()
+        );
+    }
+}

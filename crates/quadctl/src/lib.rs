@@ -83,6 +83,7 @@ pub mod docs;
 pub mod error;
 pub mod grid;
 pub mod integrate;
+pub mod kind_keys;
 pub mod metrics;
 pub mod model;
 pub mod path;

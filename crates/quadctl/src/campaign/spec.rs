@@ -39,6 +39,7 @@
 
 use super::draws::{Distribution, DrawPlan, Source, Varied, VaryError, DISTRIBUTION_NAMES};
 use super::value::Value;
+use crate::kind_keys::{KindError, KindKeys};
 use crate::scenario::ControllerKind;
 use serde::{Deserialize, Serialize};
 use std::collections::{BTreeMap, BTreeSet};
@@ -446,38 +447,54 @@ impl VaryTable {
         ]
     }
 
-    /// Refuses any parameter given but not in `allowed`.
-    fn only(&self, dist: &'static str, allowed: &[&str]) -> Result<(), SpecError> {
-        match self
-            .given()
-            .iter()
-            .find(|(name, given)| *given && !allowed.contains(name))
-        {
-            Some((parameter, _)) => Err(SpecError::UnusedParameter {
-                key: self.key.clone(),
-                dist,
-                parameter,
-            }),
-            None => Ok(()),
-        }
-    }
-
-    fn required<T: Clone>(
+    /// The parameters of `dist` (a kind of the table: `dist` decides which parameters it
+    /// takes), after refusing any parameter given that is not in `takes`.
+    fn only(
         &self,
         dist: &'static str,
+        takes: &'static [&'static str],
+    ) -> Result<KindKeys, SpecError> {
+        let kind = KindKeys::new("a vary table", dist, takes);
+        kind.only(&self.given()).map_err(|e| self.kind_error(e))?;
+        Ok(kind)
+    }
+
+    /// The value of `parameter`, which `kind` requires.
+    fn required<T: Clone>(
+        &self,
+        kind: &KindKeys,
         parameter: &'static str,
         value: &Option<T>,
     ) -> Result<T, SpecError> {
-        value.clone().ok_or_else(|| SpecError::MissingParameter {
-            key: self.key.clone(),
-            dist,
-            parameter,
-        })
+        kind.required(parameter, value.clone())
+            .map_err(|e| self.kind_error(e))
+    }
+
+    /// A [`KindError`] of this table in the campaign file's words.
+    fn kind_error(&self, e: KindError) -> SpecError {
+        let key = self.key.clone();
+        match e {
+            KindError::NotAKey { key: parameter, of } => SpecError::UnusedParameter {
+                key,
+                dist: of.kind,
+                parameter,
+            },
+            KindError::Required { key: parameter, of } => SpecError::MissingParameter {
+                key,
+                dist: of.kind,
+                parameter,
+            },
+        }
     }
 
     /// An integer bound of `integer`.
-    fn integer(&self, parameter: &'static str, value: &Option<f64>) -> Result<i64, SpecError> {
-        let x = self.required("integer", parameter, value)?;
+    fn integer(
+        &self,
+        kind: &KindKeys,
+        parameter: &'static str,
+        value: &Option<f64>,
+    ) -> Result<i64, SpecError> {
+        let x = self.required(kind, parameter, value)?;
         // `i64::MAX as f64` is 2⁶³ exactly: a whole number in [−2⁶³, 2⁶³) fits.
         if x.fract() == 0.0 && x >= i64::MIN as f64 && x < i64::MAX as f64 {
             Ok(x as i64)
@@ -514,40 +531,40 @@ impl VaryTable {
         };
         let dist = match dist_name {
             "uniform" => {
-                self.only("uniform", &["low", "high", "round_to"])?;
+                let k = self.only("uniform", &["low", "high", "round_to"])?;
                 Distribution::Uniform {
-                    low: self.required("uniform", "low", &self.low)?,
-                    high: self.required("uniform", "high", &self.high)?,
+                    low: self.required(&k, "low", &self.low)?,
+                    high: self.required(&k, "high", &self.high)?,
                 }
             }
             "normal" => {
-                self.only("normal", &["mean", "std", "low", "high", "round_to"])?;
+                let k = self.only("normal", &["mean", "std", "low", "high", "round_to"])?;
                 Distribution::Normal {
-                    mean: self.required("normal", "mean", &self.mean)?,
-                    std: self.required("normal", "std", &self.std)?,
+                    mean: self.required(&k, "mean", &self.mean)?,
+                    std: self.required(&k, "std", &self.std)?,
                     low: self.low,
                     high: self.high,
                 }
             }
             "lognormal" => {
-                self.only("lognormal", &["median", "sigma", "round_to"])?;
+                let k = self.only("lognormal", &["median", "sigma", "round_to"])?;
                 Distribution::Lognormal {
-                    median: self.required("lognormal", "median", &self.median)?,
-                    sigma: self.required("lognormal", "sigma", &self.sigma)?,
+                    median: self.required(&k, "median", &self.median)?,
+                    sigma: self.required(&k, "sigma", &self.sigma)?,
                 }
             }
             "choice" => {
-                self.only("choice", &["values", "weights"])?;
+                let k = self.only("choice", &["values", "weights"])?;
                 Distribution::Choice {
-                    values: self.required("choice", "values", &self.values)?,
+                    values: self.required(&k, "values", &self.values)?,
                     weights: self.weights.clone(),
                 }
             }
             "integer" => {
-                self.only("integer", &["low", "high"])?;
+                let k = self.only("integer", &["low", "high"])?;
                 Distribution::Integer {
-                    low: self.integer("low", &self.low)?,
-                    high: self.integer("high", &self.high)?,
+                    low: self.integer(&k, "low", &self.low)?,
+                    high: self.integer(&k, "high", &self.high)?,
                 }
             }
             "seed" => {

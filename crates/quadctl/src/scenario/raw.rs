@@ -21,7 +21,7 @@ use super::disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 use super::tables::{ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName};
 use crate::control::backstepping::BacksteppingGains;
 use crate::control::{EsspcTuning, HinfTuning};
-use crate::error::word_list;
+use crate::kind_keys::{KindError, KindKeys};
 use crate::model::Channel;
 use crate::path::{
     CircleConfig, PathConfig, PathKind, PieceConfig, PieceKind, PieceShape, PiecesConfig,
@@ -29,55 +29,6 @@ use crate::path::{
 use crate::scenario::wind::WindGustConfig;
 use crate::wind::WindAxis;
 use serde::Deserialize;
-use std::fmt;
-
-/// Why a table does not fit its `kind`; serde reports it at the table's key.
-#[derive(Debug, Clone, PartialEq)]
-pub struct KindError(String);
-
-impl fmt::Display for KindError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-/// The keys of one kind of table.
-struct Kind {
-    /// `a path`, `a piece`, …
-    what: &'static str,
-    /// The kind's word.
-    name: &'static str,
-    /// Every key it takes, `kind` first.
-    keys: &'static [&'static str],
-}
-
-impl Kind {
-    /// Refuses the first key present that this kind does not take.
-    fn only(&self, present: &[(&'static str, bool)]) -> Result<(), KindError> {
-        match present
-            .iter()
-            .find(|(key, there)| *there && !self.keys.contains(key))
-        {
-            Some((key, _)) => Err(KindError(format!(
-                "`{key}` is not a key of {} of kind \"{}\" (it takes {})",
-                self.what,
-                self.name,
-                word_list(self.keys)
-            ))),
-            None => Ok(()),
-        }
-    }
-
-    /// The value of a key this kind requires.
-    fn required<T>(&self, key: &str, value: Option<T>) -> Result<T, KindError> {
-        value.ok_or_else(|| {
-            KindError(format!(
-                "`{key}` is required for {} of kind \"{}\"",
-                self.what, self.name
-            ))
-        })
-    }
-}
 
 /// `[path]` as the union of its kinds' keys.
 #[derive(Deserialize)]
@@ -112,10 +63,10 @@ impl TryFrom<PathRaw> for PathConfig {
         ];
         Ok(match r.kind {
             PathKind::Circle => {
-                Kind {
-                    what: "a path",
-                    name: "circle",
-                    keys: &[
+                KindKeys::new(
+                    "a path",
+                    "circle",
+                    &[
                         "kind",
                         "center_m",
                         "radius_m",
@@ -124,7 +75,7 @@ impl TryFrom<PathRaw> for PathConfig {
                         "period_s",
                         "yaw_rad",
                     ],
-                }
+                )
                 .only(&present)?;
                 let d = CircleConfig::default();
                 PathConfig::Circle(CircleConfig {
@@ -137,11 +88,11 @@ impl TryFrom<PathRaw> for PathConfig {
                 })
             }
             PathKind::Pieces => {
-                let kind = Kind {
-                    what: "a path",
-                    name: "pieces",
-                    keys: &["kind", "start_m", "start_yaw_rad", "piece"],
-                };
+                let kind = KindKeys::new(
+                    "a path",
+                    "pieces",
+                    &["kind", "start_m", "start_yaw_rad", "piece"],
+                );
                 kind.only(&present)?;
                 PathConfig::Pieces(PiecesConfig {
                     start_m: kind.required("start_m", r.start_m)?,
@@ -174,11 +125,7 @@ impl TryFrom<PieceRaw> for PieceConfig {
             ("center_m", r.center_m.is_some()),
             ("sweep_rad", r.sweep_rad.is_some()),
         ];
-        let kind = |name, keys| Kind {
-            what: "a piece",
-            name,
-            keys,
-        };
+        let kind = |name, keys| KindKeys::new("a piece", name, keys);
         const TO: &[&str] = &["kind", "duration_s", "yaw_rad", "to_m"];
         let shape = match r.kind {
             PieceKind::Hold => {
@@ -265,11 +212,7 @@ impl<C> DisturbanceRaw<C> {
             ("frequency_hz", r.frequency_hz.is_some()),
             ("phase_rad", r.phase_rad.is_some()),
         ];
-        let kind = |keys| Kind {
-            what: "a disturbance",
-            name: r.kind.name(),
-            keys,
-        };
+        let kind = |keys| KindKeys::new("a disturbance", r.kind.name(), keys);
         let profile = match r.kind {
             DisturbanceKind::Step => {
                 let k = kind(&["channel", "kind", "start_s", "value"]);
@@ -327,12 +270,7 @@ impl TryFrom<FilterRaw> for FilterConfig {
                 omega_rad_s: r.omega_rad_s.unwrap_or(30.0),
             },
             FilterKindName::None => {
-                Kind {
-                    what: "a filter",
-                    name: "none",
-                    keys: &["kind"],
-                }
-                .only(&present)?;
+                KindKeys::new("a filter", "none", &["kind"]).only(&present)?;
                 FilterConfig::None
             }
         })
@@ -378,12 +316,7 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
                     "esspc",
                     "hinf",
                 ];
-                Kind {
-                    what: "a controller",
-                    name: kind.name(),
-                    keys: KEYS,
-                }
-                .only(&present)?;
+                KindKeys::new("a controller", kind.name(), KEYS).only(&present)?;
                 ControlLaw::MpcHinf {
                     esspc: r.esspc.unwrap_or_default(),
                     hinf: r.hinf.unwrap_or_default(),
@@ -400,12 +333,7 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
                     "filter",
                     "backstepping",
                 ];
-                Kind {
-                    what: "a controller",
-                    name: kind.name(),
-                    keys: KEYS,
-                }
-                .only(&present)?;
+                KindKeys::new("a controller", kind.name(), KEYS).only(&present)?;
                 ControlLaw::Backstepping {
                     backstepping: r.backstepping.unwrap_or_default(),
                 }

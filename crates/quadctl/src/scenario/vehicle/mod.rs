@@ -22,7 +22,7 @@ pub mod tuning;
 pub use nominal::VehicleConfig;
 #[cfg(feature = "serde")]
 pub use plant::PlantRaw;
-pub use plant::{ActuatorKind, PlantConfig, PlantKindError, PlantModelConfig};
+pub use plant::{ActuatorKind, PlantConfig, PlantModelConfig};
 #[cfg(feature = "toml")]
 pub use tuning::apply_preset_tuning;
 pub use tuning::{preset_tuning, PresetTuning};

@@ -3,6 +3,8 @@
 
 use super::VehicleConfig;
 use crate::error::{check, ConfigError, Rule};
+#[cfg(feature = "serde")]
+use crate::kind_keys::{KindError, KindKeys};
 use crate::model::allocation::Allocator;
 use crate::model::rotors::RotorPlant;
 use crate::model::{
@@ -119,51 +121,33 @@ pub struct PlantRaw {
     kind: Option<PlantKind>,
 }
 
-/// A key of `[plant]` that its kind does not take.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PlantKindError(String);
-
-impl std::fmt::Display for PlantKindError {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
 #[cfg(feature = "serde")]
 impl TryFrom<PlantRaw> for PlantConfig {
-    type Error = PlantKindError;
+    type Error = KindError;
 
-    fn try_from(r: PlantRaw) -> Result<Self, PlantKindError> {
+    fn try_from(r: PlantRaw) -> Result<Self, KindError> {
         let d = PlantConfig::default();
         let kind = r.kind.unwrap_or_default();
-        let (name, other, takes) = match kind {
+        let given = [
+            ("actuator", r.actuator.is_some()),
+            ("thrust_min_n", r.thrust_min_n.is_some()),
+            ("thrust_max_n", r.thrust_max_n.is_some()),
+            ("torque_max_n_m", r.torque_max_n_m.is_some()),
+            ("aero", r.aero.is_some()),
+            ("coefficient_scale", r.coefficient_scale.is_some()),
+        ];
+        let (name, keys) = match kind {
             PlantKind::Ideal => (
                 "ideal",
-                [
-                    ("aero", r.aero.is_some()),
-                    ("coefficient_scale", r.coefficient_scale.is_some()),
-                ]
-                .to_vec(),
-                "`actuator`, `thrust_min_n`, `thrust_max_n`, `torque_max_n_m`",
+                &["actuator", "thrust_min_n", "thrust_max_n", "torque_max_n_m"][..],
             ),
-            PlantKind::Rotors => (
-                "rotors",
-                [
-                    ("actuator", r.actuator.is_some()),
-                    ("thrust_min_n", r.thrust_min_n.is_some()),
-                    ("thrust_max_n", r.thrust_max_n.is_some()),
-                    ("torque_max_n_m", r.torque_max_n_m.is_some()),
-                ]
-                .to_vec(),
-                "`aero`, `coefficient_scale`",
-            ),
+            PlantKind::Rotors => ("rotors", &["aero", "coefficient_scale"][..]),
         };
-        if let Some((key, _)) = other.iter().find(|(_, given)| *given) {
-            return Err(PlantKindError(format!(
-                "`{key}` is not a key of a plant of kind \"{name}\" (besides `kind`, \
-                 `mass_scale`, `inertia_scale`, `cross_inertia_kg_m2` it takes {takes})"
-            )));
+        KindKeys {
+            shared: &["kind", "mass_scale", "inertia_scale", "cross_inertia_kg_m2"],
+            ..KindKeys::new("a plant", name, keys)
         }
+        .only(&given)?;
         let model = match (kind, PlantModelConfig::ideal()) {
             (
                 PlantKind::Ideal,

@@ -90,6 +90,8 @@ pub mod path;
 pub mod qp;
 pub mod scenario;
 pub mod sim;
+#[cfg(feature = "toml")]
+pub mod source;
 pub mod wind;
 
 pub use error::{ConfigError, ControlError, Rule};

@@ -133,3 +133,31 @@ fn a_support_reaching_an_invalid_value_is_refused_at_load_naming_the_key() {
     assert!(e.to_string().contains("no-such-campaign"), "{e}");
     assert_eq!(Campaign::load("paper-mc").unwrap().draw_count(), 1000);
 }
+
+#[test]
+fn a_campaign_is_a_built_in_by_name_and_a_file_by_path() {
+    let by_name = Campaign::builtin("paper-mc").unwrap();
+    assert_eq!(
+        by_name.draw_count(),
+        Campaign::load("paper-mc").unwrap().draw_count()
+    );
+    let e = Campaign::builtin("tiny.toml").unwrap_err();
+    assert!(
+        e.to_string()
+            .starts_with("tiny.toml: no built-in campaign named"),
+        "{e}"
+    );
+    // `paper-mc` as a path is the file `./paper-mc` (there is none), never the built-in.
+    let e = Campaign::from_file(std::path::Path::new("paper-mc")).unwrap_err();
+    assert!(matches!(e, CampaignError::Read { .. }), "{e}");
+    assert!(
+        e.to_string().starts_with("paper-mc: cannot read the file"),
+        "{e}"
+    );
+    let dir = std::env::temp_dir().join(format!("quadctl-campaign-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("paper-mc");
+    std::fs::write(&file, FILE).unwrap();
+    assert_eq!(Campaign::from_file(&file).unwrap().draw_count(), 5);
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -13,7 +13,7 @@
 //! are the same whatever `jobs`, the order in which runs finish, or how the draws are split.
 //! The rows come back sorted by (draw, base, controller), bases and controllers in file order.
 
-use super::builtin;
+use super::builtin::CAMPAIGNS;
 use super::draws::Draw;
 use super::spec::{CampaignFile, CampaignSpec, SpecError};
 use super::value::Value;
@@ -21,9 +21,11 @@ use crate::metrics::{Metrics, MetricsAccumulator};
 use crate::scenario::load::{self, LoadError, Source};
 use crate::scenario::Scenario;
 use crate::sim::{RunOutput, Termination};
+use crate::source::{read_file, ReadError};
 use rayon::prelude::*;
 use std::fmt;
 use std::ops::Range;
+use std::path::Path;
 
 /// The `termination` of a run whose drawn scenario failed validation (its values combined into
 /// an invalid scenario although each is valid alone); `reason` then holds the key.
@@ -213,36 +215,12 @@ fn assignment(key: &str, value: &Value) -> String {
     format!("{key}={value}")
 }
 
-/// The built-in campaign `spec`, or the text of the file at `spec`.
-fn read_campaign(spec: &str) -> Result<(String, String), CampaignError> {
-    let looks_like_path = spec.contains('/') || spec.contains('\\') || spec.ends_with(".toml");
-    if !looks_like_path {
-        if let Some(text) = builtin::find(spec) {
-            return Ok((format!("{spec} (built-in)"), text.to_string()));
-        }
+/// A campaign that cannot be read, named `file`.
+fn read_error(file: &str, e: ReadError) -> CampaignError {
+    CampaignError::Read {
+        file: file.to_string(),
+        message: e.to_string(),
     }
-    let read = |message: String| CampaignError::Read {
-        file: spec.to_string(),
-        message,
-    };
-    let meta = std::fs::metadata(spec).map_err(|e| {
-        read(if looks_like_path {
-            format!("cannot read the file: {e}")
-        } else {
-            format!(
-                "no such file, and no built-in campaign of that name (built-in: {})",
-                builtin::names()
-            )
-        })
-    })?;
-    if !meta.is_file() || meta.len() > 16 << 20 {
-        return Err(read(
-            "cannot read the file: not a regular file of at most 16 MiB".into(),
-        ));
-    }
-    let text =
-        std::fs::read_to_string(spec).map_err(|e| read(format!("cannot read the file: {e}")))?;
-    Ok((spec.to_string(), text))
 }
 
 impl Campaign {
@@ -255,8 +233,31 @@ impl Campaign {
     /// [`CampaignError::Read`], [`CampaignError::Spec`], [`CampaignError::Scenario`] or
     /// [`CampaignError::Support`].
     pub fn load(spec: &str) -> Result<Self, CampaignError> {
-        let (file_name, text) = read_campaign(spec)?;
-        Self::from_text(&file_name, &text)
+        let source = CAMPAIGNS
+            .builtin_or_file(spec)
+            .map_err(|e| read_error(spec, e))?;
+        Self::from_text(&source.name, &source.text)
+    }
+
+    /// The built-in campaign `name` (only a built-in: see [`Campaign::from_file`]), checked as
+    /// [`Campaign::load`] checks it.
+    ///
+    /// # Errors
+    /// [`CampaignError::Read`] when no built-in campaign has that name, else as
+    /// [`Campaign::load`].
+    pub fn builtin(name: &str) -> Result<Self, CampaignError> {
+        let source = CAMPAIGNS.builtin(name).map_err(|e| read_error(name, e))?;
+        Self::from_text(&source.name, &source.text)
+    }
+
+    /// The campaign file at `path` (a file, even when its path is a built-in name), checked as
+    /// [`Campaign::load`] checks it.
+    ///
+    /// # Errors
+    /// As [`Campaign::load`].
+    pub fn from_file(path: &Path) -> Result<Self, CampaignError> {
+        let source = read_file(path).map_err(|e| read_error(&path.display().to_string(), e))?;
+        Self::from_text(&source.name, &source.text)
     }
 
     /// As [`Campaign::load`], from a campaign file's text; `file_name` names it in messages.

@@ -1,6 +1,8 @@
 //! The built-in scenarios: the TOML files of the repository's `scenarios/`, embedded at build
 //! time (the `toml` feature).
 
+use crate::source::Builtins;
+
 /// (name, file text) of every built-in scenario.
 pub const BUILTIN: &[(&str, &str)] = &[
     ("circle", include_str!("../../../../scenarios/circle.toml")),
@@ -22,23 +24,19 @@ pub const BUILTIN: &[(&str, &str)] = &[
     ),
 ];
 
+/// The built-in scenarios, read through the one reader of built-in names and files
+/// ([`crate::source`]).
+pub const SCENARIOS: Builtins = Builtins {
+    what: "scenario",
+    files: BUILTIN,
+};
+
 /// The text of the built-in scenario `name`.
 pub fn find(name: &str) -> Option<&'static str> {
-    find_in(BUILTIN, name)
+    SCENARIOS.find(name)
 }
 
 /// The names of the built-in scenarios, for messages.
 pub fn names() -> String {
-    names_of(BUILTIN)
-}
-
-/// The text of `name` in a table of embedded files (scenarios here, campaigns in
-/// `campaign::builtin`).
-pub fn find_in(table: &[(&str, &'static str)], name: &str) -> Option<&'static str> {
-    table.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
-}
-
-/// The names of a table of embedded files, comma-separated, for messages.
-pub fn names_of(table: &[(&str, &str)]) -> String {
-    table.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ")
+    SCENARIOS.names()
 }

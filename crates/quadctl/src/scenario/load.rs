@@ -14,8 +14,9 @@
 //! assert!(e.message.contains("`start_m` is not a key of a path of kind \"circle\""));
 //! ```
 
-use super::builtin;
+use super::builtin::SCENARIOS;
 use super::Scenario;
+use crate::source::{read_file, ReadError};
 use std::fmt;
 use std::path::Path;
 
@@ -100,79 +101,41 @@ fn at_key(source: &str, key: &str, rule: impl Into<String>) -> LoadError {
     LoadError::at_key(source, key, rule)
 }
 
-/// A scenario's text and a name for messages.
-pub struct Source {
-    /// `circle (built-in)` or the file path.
-    pub name: String,
-    /// The TOML text.
-    pub text: String,
+/// A scenario's text and a name for messages (`circle (built-in)` or the file path).
+pub use crate::source::Source;
+
+/// The source of a problem with a scenario's text as a whole.
+fn read_error(source: &str, e: ReadError) -> LoadError {
+    error(source, e.to_string())
 }
 
-/// Finds `spec`: a built-in scenario name, or a path to a TOML file.
+/// The built-in scenario `name` (only a built-in: see [`from_file`] for a file).
+///
+/// # Errors
+/// A [`LoadError`] naming `name` when no built-in scenario has that name.
+pub fn builtin(name: &str) -> Result<Source, LoadError> {
+    SCENARIOS.builtin(name).map_err(|e| read_error(name, e))
+}
+
+/// The scenario file at `path` (always a file, even if its path is a built-in name).
+///
+/// # Errors
+/// A [`LoadError`] naming the path when it is not a readable regular file of at most 16 MiB,
+/// or not valid UTF-8.
+pub fn from_file(path: &Path) -> Result<Source, LoadError> {
+    read_file(path).map_err(|e| read_error(&path.display().to_string(), e))
+}
+
+/// Finds `spec` as the command line names a scenario: a built-in scenario name, or a path to a
+/// TOML file (see [`crate::source`]).
 ///
 /// # Errors
 /// A [`LoadError`] naming `spec` when it is neither a built-in name nor a readable regular file
 /// of at most 16 MiB, or the file is not valid UTF-8.
 pub fn read_source(spec: &str) -> Result<Source, LoadError> {
-    let looks_like_path = spec.contains('/') || spec.contains('\\') || spec.ends_with(".toml");
-    if !looks_like_path {
-        if let Some(text) = builtin::find(spec) {
-            return Ok(Source {
-                name: format!("{spec} (built-in)"),
-                text: text.to_string(),
-            });
-        }
-        if !Path::new(spec).exists() {
-            return Err(error(
-                spec,
-                format!(
-                    "no such file, and no built-in scenario of that name (built-in: {})",
-                    builtin::names()
-                ),
-            ));
-        }
-    }
-    let bytes = read_bounded(spec)?;
-    let text = String::from_utf8(bytes).map_err(|e| {
-        error(
-            spec,
-            format!(
-                "the file is not valid UTF-8 (first bad byte at offset {})",
-                e.utf8_error().valid_up_to()
-            ),
-        )
-    })?;
-    Ok(Source {
-        name: spec.to_string(),
-        text,
-    })
-}
-
-/// Largest scenario file read (a scenario is a few kB; this refuses `/dev/zero` and the like).
-const MAX_FILE_BYTES: u64 = 16 << 20;
-
-/// The bytes of a regular file of at most [`MAX_FILE_BYTES`] (a FIFO or a device would block
-/// or never end).
-fn read_bounded(spec: &str) -> Result<Vec<u8>, LoadError> {
-    use std::io::Read;
-    let meta =
-        std::fs::metadata(spec).map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
-    if !meta.is_file() {
-        return Err(error(spec, "cannot read the file: not a regular file"));
-    }
-    let file =
-        std::fs::File::open(spec).map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
-    let mut bytes = Vec::new();
-    file.take(MAX_FILE_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| error(spec, format!("cannot read the file: {e}")))?;
-    if bytes.len() as u64 > MAX_FILE_BYTES {
-        return Err(error(
-            spec,
-            format!("the file is larger than {} MiB", MAX_FILE_BYTES >> 20),
-        ));
-    }
-    Ok(bytes)
+    SCENARIOS
+        .builtin_or_file(spec)
+        .map_err(|e| read_error(spec, e))
 }
 
 /// One segment of a `--set` key path.
@@ -407,6 +370,23 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
 }
 
 impl Scenario {
+    /// The built-in scenario `name`, validated ([`builtin`], then [`parse`]).
+    ///
+    /// # Errors
+    /// As [`load`].
+    pub fn builtin(name: &str) -> Result<Scenario, LoadError> {
+        parse(&builtin(name)?, &[])
+    }
+
+    /// The scenario file at `path`, validated ([`from_file`], then [`parse`]): a file, even
+    /// when its path is a built-in name.
+    ///
+    /// # Errors
+    /// As [`load`].
+    pub fn from_file(path: &Path) -> Result<Scenario, LoadError> {
+        parse(&from_file(path)?, &[])
+    }
+
     /// This scenario with the `KEY=VALUE` assignments `sets` applied, in the spelling of the
     /// scenario file and the command line's `--set` (`plant.mass_scale=1.3`,
     /// `disturbance[0].value=2.0`), then validated. A typed scenario holds every key of its
@@ -571,6 +551,31 @@ mod tests {
         )
         .unwrap_err();
         assert_eq!((e.key(), e.set()), (None, None));
+    }
+
+    #[test]
+    fn a_path_is_a_file_even_when_it_is_a_built_in_name() {
+        let dir = std::env::temp_dir().join(format!("quadctl-load-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("circle");
+        let text = builtin("circle")
+            .unwrap()
+            .text
+            .replace("name = \"circle\"", "name = \"my-circle\"");
+        std::fs::write(&file, text).unwrap();
+        assert_eq!(Scenario::from_file(&file).unwrap().name, "my-circle");
+        assert_eq!(Scenario::builtin("circle").unwrap().name, "circle");
+        assert_eq!(
+            Scenario::builtin("circle").unwrap(),
+            load("circle", &[]).unwrap()
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+        // `circle` as a path is the file `./circle` (there is none), never the built-in.
+        let e = Scenario::from_file(Path::new("circle")).unwrap_err();
+        assert_eq!(e.source, "circle");
+        assert!(e.message.starts_with("cannot read the file"), "{e}");
+        let e = Scenario::builtin("./circle").unwrap_err();
+        assert!(e.message.starts_with("no built-in scenario named"), "{e}");
     }
 
     #[test]

@@ -75,7 +75,7 @@ fn samples() -> &'static [Recorded; 2] {
         let esspc = Esspc::new(
             &vehicle,
             c.esspc().expect("an mpc-hinf controller"),
-            &c.limits().unwrap(),
+            &c.limits(&s.vehicle.tuning()).unwrap(),
             s.timing.position_step_s,
             IntegralAction::new(c.integral_action, c.anti_windup),
         )
@@ -86,7 +86,9 @@ fn samples() -> &'static [Recorded; 2] {
         let h_att = s.timing.attitude_step_s;
         let attitude = HinfAttitude::new(
             &vehicle,
-            c.hinf().expect("an mpc-hinf controller"),
+            &c.hinf()
+                .expect("an mpc-hinf controller")
+                .tuning(&s.vehicle.tuning()),
             h_att,
             IntegralAction::new(c.integral_action, c.anti_windup),
         )

@@ -53,7 +53,9 @@ fn every_corner_of_the_plant_box_is_a_valid_plant() {
     assert_eq!((m, j), ((0.7, 1.3), (0.7, 1.3)));
     let cross: Vec<(f64, f64)> = (2..5).map(box_of).collect();
     // ±100 % of the defaults [2, 4, 3]·1e-4 kg·m².
-    let defaults = quadctl::scenario::PlantConfig::default().cross_inertia_kg_m2;
+    let defaults =
+        quadctl::scenario::vehicle::preset_tuning(quadctl::model::presets::VehiclePreset::Paper)
+            .cross_inertia_kg_m2;
     for (k, (l, h)) in cross.iter().enumerate() {
         assert_eq!(*l, 0.0);
         assert!((h - 2.0 * defaults[k]).abs() < 1e-18, "{k}: {h}");

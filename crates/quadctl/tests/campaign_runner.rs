@@ -88,7 +88,10 @@ fn rows_are_sorted_and_the_same_for_any_threads_and_split() {
     );
     let (s, run) = c.trace(1, 1, 0).unwrap();
     assert_eq!(Some(s.plant.mass_scale), r.values[0].as_f64());
-    assert_eq!(Some(s.plant.cross_inertia_kg_m2[1]), r.values[1].as_f64());
+    assert_eq!(
+        s.plant.cross_inertia_kg_m2.map(|c| c[1]),
+        r.values[1].as_f64()
+    );
     let m = compute(&run.trace);
     assert_eq!(r.metric("ise_x"), Some(m.ise.x));
     assert_eq!(r.metric("iadu_tau_psi"), Some(m.iadu.tau_psi));

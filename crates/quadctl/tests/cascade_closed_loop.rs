@@ -88,7 +88,7 @@ fn hover(kind: ControllerKind) -> quadctl::scenario::Scenario {
 fn hover_holds_with_both_controllers() {
     for kind in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
         let mut s = hover(kind);
-        s.plant.cross_inertia_kg_m2 = [0.0; 3];
+        s.plant.cross_inertia_kg_m2 = Some([0.0; 3]);
         s.disturbance.clear();
         s.duration_s = 5.0;
         let out = s.build().unwrap().run();

@@ -97,7 +97,7 @@ fn esspc(s: &Scenario, constraints: Option<&ConstraintSettings>) -> Esspc {
     let e = Esspc::new(
         &s.vehicle.params().unwrap(),
         c.esspc().expect("an mpc-hinf controller"),
-        &c.limits().unwrap(),
+        &c.limits(&s.vehicle.tuning()).unwrap(),
         s.timing.position_step_s,
         IntegralAction::new(c.integral_action, c.anti_windup),
     )
@@ -117,7 +117,9 @@ fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
     let c = &s.controller;
     let attitude = HinfAttitude::new(
         &vehicle,
-        c.hinf().expect("an mpc-hinf controller"),
+        &c.hinf()
+            .expect("an mpc-hinf controller")
+            .tuning(&s.vehicle.tuning()),
         h_att,
         IntegralAction::new(c.integral_action, c.anti_windup),
     )
@@ -126,7 +128,7 @@ fn run_pair(s: &Scenario, flown: Esspc, twin: Esspc) -> Log {
     let pair = Pair {
         flown,
         twin,
-        limits: c.limits().unwrap(),
+        limits: c.limits(&s.vehicle.tuning()).unwrap(),
         log: Arc::clone(&log),
     };
     sim.controller = Box::new(Cascade::new(Box::new(pair), filter, Box::new(attitude)));
@@ -331,7 +333,7 @@ fn rate_limits_hold_and_an_unreachable_one_is_dropped_and_counted() {
     c.set_previous_commands(30.0, nalgebra::Vector2::new(0.9, 0.0));
     c.update(&m, &r).unwrap();
     let q = c.last_qp_command().unwrap();
-    let limits = s.controller.limits().unwrap();
+    let limits = s.controller.limits(&s.vehicle.tuning()).unwrap();
     assert!(q.thrust <= limits.thrust_max + 1e-9 && q.thrust >= limits.thrust_min - 1e-9);
     assert!(q.u_bar.norm() <= limits.tilt_max.sin() + 1e-12);
     let stats = c.qp_stats().unwrap();
@@ -401,7 +403,7 @@ fn the_scenario_keys_build_the_qp_and_its_statistics_reach_the_run_output() {
     let e = Esspc::new(
         &s.vehicle.params().unwrap(),
         s.controller.esspc().unwrap(),
-        &s.controller.limits().unwrap(),
+        &s.controller.limits(&s.vehicle.tuning()).unwrap(),
         s.timing.position_step_s,
         s.controller.integral(),
     )

@@ -452,11 +452,9 @@ impl Section {
             })
             .to_vec();
         let c = &s.controller;
+        let thrust_max = c.thrust_max(&s.vehicle.tuning());
         let mut thrust = curves(&|r| r.thrust_cmd);
-        thrust.push(level(
-            format!("limit {} N", num(c.thrust_max_n)),
-            c.thrust_max_n,
-        ));
+        thrust.push(level(format!("limit {} N", num(thrust_max)), thrust_max));
         let mut tilt = curves(&commanded_tilt);
         tilt.push(level(
             format!("limit {} rad", num(c.tilt_max_rad)),
@@ -509,7 +507,9 @@ impl Section {
              (polygon) row of the first move active in the QP. The section sets {} itself for \
              its runs; every other `--set` of `quadctl paper` applies to them too.",
             s.map_or(0.0, |s| s.duration_s).to_string() + " s",
-            s.map_or("?".into(), |s| num(s.controller.thrust_max_n)),
+            s.map_or("?".into(), |s| num(s
+                .controller
+                .thrust_max(&s.vehicle.tuning()))),
             s.and_then(|s| s.vehicle.params().ok().map(|v| (v, s.plant.mass_scale)))
                 .map_or("?".into(), |(v, k)| num(v.hover_thrust() * k)),
             s.map_or("?".into(), |s| num(s.controller.tilt_max_rad)),

@@ -66,6 +66,7 @@ impl Results<'_> {
             let esspc = c.esspc().cloned().unwrap_or_default();
             let p = &s.plant;
             let a = p.actuator().unwrap_or_default();
+            let cross = p.cross_inertia(&s.vehicle.tuning());
             d.push(Block::Heading(
                 1,
                 "Settings the paper leaves open, and ours".into(),
@@ -77,7 +78,7 @@ impl Results<'_> {
                 ),
                 format!(
                     "Plant: quaternion Newton–Euler with a full inertia tensor, cross inertia [Ixy, Ixz, Iyz] = [{}, {}, {}] kg·m² (the paper's structural uncertainty has no values).",
-                    num(p.cross_inertia_kg_m2[0]), num(p.cross_inertia_kg_m2[1]), num(p.cross_inertia_kg_m2[2])
+                    num(cross[0]), num(cross[1]), num(cross[2])
                 ),
                 format!(
                     "Actuator: thrust in [{}, {}] N, body torques within ±[{}, {}, {}] N·m; controller tilt limit {} rad.",

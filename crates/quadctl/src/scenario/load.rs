@@ -314,8 +314,6 @@ pub fn parse(source: &Source, sets: &[String]) -> Result<Scenario, LoadError> {
     for s in sets {
         apply_set(&mut doc, s)?;
     }
-    // A preset's controller tuning: defaults of the keys the file and --set leave out.
-    super::vehicle::apply_preset_tuning(&mut doc);
     let with_set = |mut e: LoadError| {
         // A `--set` whose key is this key, or lies inside or around it, is named too.
         let key = e.key().unwrap_or_default().to_string();

@@ -26,8 +26,8 @@ pub mod wind;
 pub use crate::model::PlantKind;
 pub use disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 pub use tables::{
-    ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
-    SimulationConfig, TerminationConfig, TimingConfig,
+    ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, HinfConfig,
+    InitialConfig, SimulationConfig, TerminationConfig, TimingConfig,
 };
 pub use vehicle::{ActuatorKind, PlantConfig, PlantModelConfig, VehicleConfig};
 pub use wind::{TurbulenceConfig, TurbulenceModel, WindConfig, WindGustConfig};
@@ -88,10 +88,15 @@ pub struct Scenario {
 impl Scenario {
     /// The scenario with every default written out (what `scenario.toml` records, so that
     /// running it repeats the run exactly). The tables hold every key of their kind with its
-    /// default already; `[vehicle]` is filled in here.
+    /// default already; `[vehicle]` and the keys its preset tunes (`controller.thrust_max_n`,
+    /// `controller.hinf.wu`, `plant.cross_inertia_kg_m2`, see [`vehicle::tuning`]) are filled in
+    /// here.
     pub fn resolved(&self) -> Self {
+        let tuning = self.vehicle.tuning();
         let mut r = self.clone();
         r.vehicle = self.vehicle.resolved(self.plant.kind());
+        r.plant = self.plant.tuned(&tuning);
+        r.controller = self.controller.tuned(&tuning);
         r
     }
 
@@ -162,7 +167,9 @@ impl Scenario {
         let limits = self.termination.limits()?;
 
         let c = &self.controller;
-        let command_limits = c.limits()?;
+        // The keys the vehicle preset tunes, where the scenario leaves them unset.
+        let tuning = self.vehicle.tuning();
+        let command_limits = c.limits(&tuning)?;
         let (dt, h_att) = (timing.position_step(), timing.attitude_step());
         let integral = c.integral();
         let position_key = param_key("timing.position_step_s");
@@ -175,7 +182,7 @@ impl Scenario {
                             .map_err(|e| e.at(position_key("controller.esspc")))?,
                     ),
                     Box::new(
-                        HinfAttitude::new(&vehicle, hinf, h_att, integral)
+                        HinfAttitude::new(&vehicle, &hinf.tuning(&tuning), h_att, integral)
                             .map_err(|e| e.at(attitude_key("controller.hinf")))?,
                     ),
                 ),

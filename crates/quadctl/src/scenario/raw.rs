@@ -18,9 +18,11 @@
 //! `controller.filter.kind = "third-order"`), and required otherwise.
 
 use super::disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
-use super::tables::{ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName};
+use super::tables::{
+    ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, HinfConfig,
+};
 use crate::control::backstepping::BacksteppingGains;
-use crate::control::{EsspcTuning, HinfTuning};
+use crate::control::EsspcTuning;
 use crate::kind_keys::{KindError, KindKeys};
 use crate::model::Channel;
 use crate::path::{
@@ -289,7 +291,7 @@ pub struct ControllerRaw {
     anti_windup: Option<bool>,
     filter: Option<FilterConfig>,
     esspc: Option<EsspcTuning>,
-    hinf: Option<HinfTuning>,
+    hinf: Option<HinfConfig>,
     backstepping: Option<BacksteppingGains>,
 }
 
@@ -344,7 +346,7 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
             integral_action: r.integral_action.unwrap_or(d.integral_action),
             tilt_max_rad: r.tilt_max_rad.unwrap_or(d.tilt_max_rad),
             thrust_min_n: r.thrust_min_n.unwrap_or(d.thrust_min_n),
-            thrust_max_n: r.thrust_max_n.unwrap_or(d.thrust_max_n),
+            thrust_max_n: r.thrust_max_n,
             anti_windup: r.anti_windup.unwrap_or(d.anti_windup),
             filter: r.filter.unwrap_or_default(),
             law,

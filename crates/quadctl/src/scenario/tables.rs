@@ -5,6 +5,7 @@ use crate::control::backstepping::BacksteppingGains;
 use crate::control::{CommandLimits, EsspcTuning, FilterKind, HinfTuning, IntegralAction};
 use crate::error::{check, ConfigError, Rule};
 use crate::model::PlantState;
+use crate::scenario::vehicle::PresetTuning;
 use crate::sim::ValidityLimits;
 use nalgebra::Vector3;
 
@@ -226,6 +227,49 @@ impl FilterConfig {
     }
 }
 
+/// `[controller.hinf]`: the tuning of the nonlinear H∞ attitude loop (paper §6, S21–S22) as a
+/// scenario holds it. `wu` left unset takes the vehicle preset's ([`PresetTuning::hinf_wu`],
+/// the paper's 1.5 without a preset) when the scenario is built or resolved.
+#[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields, default))]
+pub struct HinfConfig {
+    /// ω1 (> 0).
+    pub w1: f64,
+    /// ω2 (> 0).
+    pub w2: f64,
+    /// ω3 (≥ 0), the weight of the integral state.
+    pub w3: f64,
+    /// ωu (> 0), the weight of the control effort; unset: the preset's.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub wu: Option<f64>,
+}
+
+impl Default for HinfConfig {
+    /// The paper's ω1, ω2, ω3 ([`HinfTuning::default`]); ωu unset.
+    fn default() -> Self {
+        let d = HinfTuning::default();
+        Self {
+            w1: d.w1,
+            w2: d.w2,
+            w3: d.w3,
+            wu: None,
+        }
+    }
+}
+
+impl HinfConfig {
+    /// The tuning, an unset ωu taking `preset`'s.
+    pub fn tuning(&self, preset: &PresetTuning) -> HinfTuning {
+        HinfTuning {
+            w1: self.w1,
+            w2: self.w2,
+            w3: self.w3,
+            wu: self.wu.unwrap_or(preset.hinf_wu),
+        }
+    }
+}
+
 /// The control law of `[controller]`: one variant per `controller.kind`, each with only its own
 /// tables.
 #[derive(Debug, Clone, PartialEq)]
@@ -237,7 +281,7 @@ pub enum ControlLaw {
         /// `[controller.esspc]`.
         esspc: EsspcTuning,
         /// `[controller.hinf]`.
-        hinf: HinfTuning,
+        hinf: HinfConfig,
     },
     /// Integral backstepping.
     Backstepping {
@@ -258,7 +302,7 @@ impl ControlLaw {
         match kind {
             ControllerKind::MpcHinf => ControlLaw::MpcHinf {
                 esspc: EsspcTuning::default(),
-                hinf: HinfTuning::default(),
+                hinf: HinfConfig::default(),
             },
             ControllerKind::Backstepping => ControlLaw::Backstepping {
                 backstepping: BacksteppingGains::default(),
@@ -289,8 +333,10 @@ pub struct ControllerConfig {
     pub tilt_max_rad: f64,
     /// The controller's lowest thrust [N].
     pub thrust_min_n: f64,
-    /// The controller's highest thrust [N].
-    pub thrust_max_n: f64,
+    /// The controller's highest thrust [N]; unset: the vehicle preset's
+    /// ([`PresetTuning::thrust_max_n`], the paper's 20 N without a preset).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub thrust_max_n: Option<f64>,
     /// Freeze integrators whose channel is saturated (docs/control.md §2; the paper has none).
     pub anti_windup: bool,
     /// `[controller.filter]`.
@@ -307,7 +353,7 @@ impl Default for ControllerConfig {
             integral_action: true,
             tilt_max_rad: l.tilt_max,
             thrust_min_n: l.thrust_min,
-            thrust_max_n: l.thrust_max,
+            thrust_max_n: None,
             anti_windup: false,
             filter: FilterConfig::default(),
             law: ControlLaw::default(),
@@ -338,7 +384,7 @@ impl ControllerConfig {
     }
 
     /// `[controller.hinf]`, for a `mpc-hinf` controller.
-    pub fn hinf(&self) -> Option<&HinfTuning> {
+    pub fn hinf(&self) -> Option<&HinfConfig> {
         match &self.law {
             ControlLaw::MpcHinf { hinf, .. } => Some(hinf),
             ControlLaw::Backstepping { .. } => None,
@@ -358,14 +404,30 @@ impl ControllerConfig {
         IntegralAction::new(self.integral_action, self.anti_windup)
     }
 
-    /// The validated command limits.
+    /// The highest thrust \[N\], an unset `thrust_max_n` taking `preset`'s.
+    pub fn thrust_max(&self, preset: &PresetTuning) -> f64 {
+        self.thrust_max_n.unwrap_or(preset.thrust_max_n)
+    }
+
+    /// The table with every key a vehicle preset tunes written out: an unset `thrust_max_n`
+    /// and (`mpc-hinf`) `hinf.wu` take `preset`'s (what `scenario.toml` records).
+    pub fn tuned(&self, preset: &PresetTuning) -> Self {
+        let mut c = self.clone();
+        c.thrust_max_n = Some(self.thrust_max(preset));
+        if let ControlLaw::MpcHinf { hinf, .. } = &mut c.law {
+            hinf.wu = Some(hinf.tuning(preset).wu);
+        }
+        c
+    }
+
+    /// The validated command limits, an unset `thrust_max_n` taking `preset`'s.
     ///
     /// # Errors
     /// A limit that is not finite, a minimum not below the maximum, a tilt outside (0, π/2).
-    pub fn limits(&self) -> Result<CommandLimits, ConfigError> {
+    pub fn limits(&self, preset: &PresetTuning) -> Result<CommandLimits, ConfigError> {
         let l = CommandLimits {
             thrust_min: self.thrust_min_n,
-            thrust_max: self.thrust_max_n,
+            thrust_max: self.thrust_max(preset),
             tilt_max: self.tilt_max_rad,
         };
         l.validate()?;

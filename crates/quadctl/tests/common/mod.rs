@@ -12,9 +12,7 @@ use serde_json::Value;
 pub fn builtin(name: &str) -> Scenario {
     let path = format!("{}/../../scenarios/{name}.toml", env!("CARGO_MANIFEST_DIR"));
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let mut doc: toml::Table = text.parse().unwrap_or_else(|e| panic!("{path}: {e}"));
-    quadctl::scenario::vehicle::apply_preset_tuning(&mut doc);
-    doc.try_into().unwrap_or_else(|e| panic!("{path}: {e}"))
+    toml::from_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
 /// The parsed `tests/data/<name>`.

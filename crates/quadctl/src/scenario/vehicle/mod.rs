@@ -4,9 +4,9 @@
 //! - `vehicle.preset = "paper" | "hummingbird" | "crazyflie"` fills every key of `[vehicle]`
 //!   that the file does not give (mass, arm, g, inertia, and on a rotor plant every rotor key);
 //!   without a preset the defaults are the `paper` preset's. A preset also carries a controller
-//!   tuning ([`PresetTuning`]): when a file is read, its keys become the defaults of
-//!   `controller.thrust_max_n` and `controller.hinf.wu` (explicit keys, in the file or by
-//!   `--set`, win), see [`apply_preset_tuning`].
+//!   tuning ([`PresetTuning`]): the values that `controller.thrust_max_n`,
+//!   `controller.hinf.wu` and `plant.cross_inertia_kg_m2` take when the scenario (a file, or a
+//!   value built in code) leaves them unset; explicit keys win (see [`tuning`]).
 //! - `plant.kind = "ideal"` (default; S7–S9) takes `actuator`, `thrust_min_n`, `thrust_max_n`,
 //!   `torque_max_n_m`; `plant.kind = "rotors"` (S24–S27) takes `aero` and `coefficient_scale`.
 //!   A key of the other kind is refused, naming it; so is a rotor key of `[vehicle]` on an
@@ -23,6 +23,4 @@ pub use nominal::VehicleConfig;
 #[cfg(feature = "serde")]
 pub use plant::PlantRaw;
 pub use plant::{ActuatorKind, PlantConfig, PlantModelConfig};
-#[cfg(feature = "toml")]
-pub use tuning::apply_preset_tuning;
 pub use tuning::{preset_tuning, PresetTuning};

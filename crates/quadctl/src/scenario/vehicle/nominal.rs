@@ -1,5 +1,6 @@
 //! `[vehicle]`: the nominal (design) vehicle, its rotors and the preset that fills them.
 
+use super::{preset_tuning, PresetTuning};
 use crate::error::{ConfigError, Rule};
 use crate::model::allocation::AllocationMode;
 use crate::model::presets::VehiclePreset;
@@ -110,6 +111,13 @@ impl VehicleConfig {
     /// The preset in force (`paper` when none is named).
     pub fn preset(&self) -> VehiclePreset {
         self.preset.unwrap_or(VehiclePreset::Paper)
+    }
+
+    /// The controller tuning of the preset in force: the values of the keys a preset tunes
+    /// (`controller.thrust_max_n`, `controller.hinf.wu`, `plant.cross_inertia_kg_m2`) that the
+    /// scenario leaves unset.
+    pub fn tuning(&self) -> PresetTuning {
+        preset_tuning(self.preset())
     }
 
     /// The validated design vehicle: each key given, else the preset's value.

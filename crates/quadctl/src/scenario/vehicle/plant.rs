@@ -1,7 +1,7 @@
 //! `[plant]`: the simulated vehicle's uncertainty (S8), its kind and that kind's keys, read
 //! through the union of both kinds' keys ([`PlantRaw`]).
 
-use super::VehicleConfig;
+use super::{PresetTuning, VehicleConfig};
 use crate::error::{check, ConfigError, Rule};
 #[cfg(feature = "serde")]
 use crate::kind_keys::{KindError, KindKeys};
@@ -85,8 +85,10 @@ pub struct PlantConfig {
     pub mass_scale: f64,
     /// 1 + δJ.
     pub inertia_scale: f64,
-    /// [Ixy, Ixz, Iyz] [kg·m²].
-    pub cross_inertia_kg_m2: [f64; 3],
+    /// [Ixy, Ixz, Iyz] [kg·m²]; unset: the vehicle preset's
+    /// ([`PresetTuning::cross_inertia_kg_m2`], the paper's [2, 4, 3]·10⁻⁴ without a preset).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub cross_inertia_kg_m2: Option<[f64; 3]>,
     /// `kind` and its keys.
     #[cfg_attr(feature = "serde", serde(flatten))]
     pub model: PlantModelConfig,
@@ -97,7 +99,7 @@ impl Default for PlantConfig {
         Self {
             mass_scale: 1.0,
             inertia_scale: 1.0,
-            cross_inertia_kg_m2: [2.0e-4, 4.0e-4, 3.0e-4],
+            cross_inertia_kg_m2: None,
             model: PlantModelConfig::ideal(),
         }
     }
@@ -171,7 +173,7 @@ impl TryFrom<PlantRaw> for PlantConfig {
         Ok(PlantConfig {
             mass_scale: r.mass_scale.unwrap_or(d.mass_scale),
             inertia_scale: r.inertia_scale.unwrap_or(d.inertia_scale),
-            cross_inertia_kg_m2: r.cross_inertia_kg_m2.unwrap_or(d.cross_inertia_kg_m2),
+            cross_inertia_kg_m2: r.cross_inertia_kg_m2,
             model,
         })
     }
@@ -183,16 +185,36 @@ impl PlantConfig {
         self.model.kind()
     }
 
-    /// The validated plant parameters for the nominal `vehicle`.
+    /// [Ixy, Ixz, Iyz] [kg·m²], an unset `cross_inertia_kg_m2` taking `preset`'s.
+    pub fn cross_inertia(&self, preset: &PresetTuning) -> [f64; 3] {
+        self.cross_inertia_kg_m2
+            .unwrap_or(preset.cross_inertia_kg_m2)
+    }
+
+    /// The table with every key a vehicle preset tunes written out: an unset
+    /// `cross_inertia_kg_m2` takes `preset`'s (what `scenario.toml` records).
+    pub fn tuned(&self, preset: &PresetTuning) -> Self {
+        Self {
+            cross_inertia_kg_m2: Some(self.cross_inertia(preset)),
+            ..self.clone()
+        }
+    }
+
+    /// The validated plant parameters for the nominal `vehicle`, an unset
+    /// `cross_inertia_kg_m2` taking `preset`'s.
     ///
     /// # Errors
     /// A scale or cross term out of range (S8), with its key.
-    pub fn params(&self, vehicle: &VehicleParams) -> Result<PlantParams, ConfigError> {
+    pub fn params(
+        &self,
+        vehicle: &VehicleParams,
+        preset: &PresetTuning,
+    ) -> Result<PlantParams, ConfigError> {
         PlantParams::new(
             vehicle,
             self.mass_scale,
             self.inertia_scale,
-            self.cross_inertia_kg_m2,
+            self.cross_inertia(preset),
         )
     }
 
@@ -228,7 +250,7 @@ impl PlantConfig {
     /// Any bad value of `[plant]` or `[vehicle]`, with its key; a rotor key of `[vehicle]` on
     /// an ideal plant.
     pub fn build(&self, vehicle: &VehicleConfig) -> Result<PlantModel, ConfigError> {
-        let body = self.params(&vehicle.params()?)?;
+        let body = self.params(&vehicle.params()?, &vehicle.tuning())?;
         match self.model {
             PlantModelConfig::Ideal { .. } => {
                 if let Some(key) = vehicle.first_given_rotor_key() {

@@ -1,9 +1,17 @@
-//! The controller tuning a vehicle preset carries (docs/vehicle.md §6).
+//! The controller tuning a vehicle preset carries (docs/vehicle.md §6), applied to typed values.
+//!
+//! Three keys of a scenario are tuned by its `vehicle.preset`: `controller.thrust_max_n`,
+//! `controller.hinf.wu` (`mpc-hinf`) and `plant.cross_inertia_kg_m2`. Each is an `Option` in
+//! the typed scenario: a file (or `--set`, or code) that gives the key sets it, and that value
+//! wins; left unset, it takes the preset's value ([`PresetTuning`], the `paper` preset's
+//! without one) when the scenario is built ([`crate::scenario::Scenario::build`]) or resolved
+//! ([`crate::scenario::Scenario::resolved`], what `scenario.toml` records). So a scenario
+//! read from a file and one built in code with the same preset fly the same gains.
 
 use crate::model::presets::VehiclePreset;
 
-/// The controller tuning a preset carries (docs/vehicle.md §6): the keys a file read with
-/// this preset takes as defaults.
+/// The controller tuning a preset carries (docs/vehicle.md §6): the values of the keys a
+/// scenario with this preset leaves unset.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PresetTuning {
     /// `controller.thrust_max_n` \[N\]: what the four rotors give at Ω_max (rounded down).
@@ -46,85 +54,128 @@ pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
     }
 }
 
-/// Writes the tuning of the file's `vehicle.preset` into the document wherever the file (or
-/// `--set`) gives no value: `plant.cross_inertia_kg_m2`, `controller.thrust_max_n`, and
-/// `controller.hinf.wu` when the controller is `mpc-hinf` (the default kind). A document without a preset, or whose
-/// preset is not a known word, is left alone (deserialisation then reports the word).
-#[cfg(feature = "toml")]
-pub fn apply_preset_tuning(doc: &mut toml::Table) {
-    let Some(preset) = doc
-        .get("vehicle")
-        .and_then(|v| v.get("preset"))
-        .and_then(|p| p.as_str())
-        .and_then(|p| p.parse::<VehiclePreset>().ok())
-    else {
-        return;
-    };
-    let tuning = preset_tuning(preset);
-    if let Some(plant) = doc
-        .entry("plant")
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-        .as_table_mut()
-    {
-        plant.entry("cross_inertia_kg_m2").or_insert_with(|| {
-            toml::Value::Array(
-                tuning
-                    .cross_inertia_kg_m2
-                    .iter()
-                    .map(|v| toml::Value::Float(*v))
-                    .collect(),
-            )
-        });
-    }
-    let Some(controller) = doc
-        .entry("controller")
-        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-        .as_table_mut()
-    else {
-        return;
-    };
-    controller
-        .entry("thrust_max_n")
-        .or_insert(toml::Value::Float(tuning.thrust_max_n));
-    let mpc_hinf = controller
-        .get("kind")
-        .is_none_or(|k| k.as_str() == Some("mpc-hinf"));
-    if mpc_hinf {
-        if let Some(hinf) = controller
-            .entry("hinf")
-            .or_insert_with(|| toml::Value::Table(toml::Table::new()))
-            .as_table_mut()
-        {
-            hinf.entry("wu")
-                .or_insert(toml::Value::Float(tuning.hinf_wu));
-        }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::path::{CircleConfig, PathConfig};
+    use crate::scenario::{PlantConfig, PlantModelConfig, Scenario, VehicleConfig};
+
+    /// The paper's circle on the rotors of `preset`, for `duration_s`, built in code (no TOML).
+    fn in_code(preset: VehiclePreset, duration_s: f64) -> Scenario {
+        Scenario {
+            name: "in-code".into(),
+            description: String::new(),
+            duration_s,
+            timing: Default::default(),
+            vehicle: VehicleConfig {
+                preset: Some(preset),
+                ..VehicleConfig::default()
+            },
+            plant: PlantConfig {
+                model: PlantModelConfig::rotors(),
+                ..PlantConfig::default()
+            },
+            initial: Default::default(),
+            path: PathConfig::Circle(CircleConfig::default()),
+            disturbance: Vec::new(),
+            simulation: Default::default(),
+            controller: Default::default(),
+            termination: Default::default(),
+            wind: Default::default(),
+        }
+    }
+
+    /// Positions and commanded thrust of a run (the trace without its wall-clock times).
+    fn flown(s: &Scenario) -> Vec<(nalgebra::Vector3<f64>, f64)> {
+        let out = s.build().unwrap().run();
+        out.trace
+            .rows
+            .iter()
+            .map(|r| (r.position, r.thrust_cmd))
+            .collect()
+    }
+
+    #[test]
+    fn a_scenario_built_in_code_gets_its_presets_gains() {
+        let s = in_code(VehiclePreset::Crazyflie, 0.5);
+        let t = preset_tuning(VehiclePreset::Crazyflie);
+        assert_eq!((t.thrust_max_n, t.hinf_wu), (0.575, 100.0));
+        assert_eq!(s.vehicle.tuning(), t);
+        let tuning = s.vehicle.tuning();
+        assert_eq!(s.controller.limits(&tuning).unwrap().thrust_max, 0.575);
+        assert_eq!(s.controller.hinf().unwrap().tuning(&tuning).wu, t.hinf_wu);
+        assert_eq!(s.plant.cross_inertia(&tuning), t.cross_inertia_kg_m2);
+        // Resolved, every tuned key is written out with the preset's value.
+        let r = s.resolved();
+        assert_eq!(r.controller.thrust_max_n, Some(0.575));
+        assert_eq!(r.controller.hinf().unwrap().wu, Some(100.0));
+        assert_eq!(r.plant.cross_inertia_kg_m2, Some(t.cross_inertia_kg_m2));
+        // `build` flies those gains: the same run as with them written out, and not the run
+        // with the paper's (under which the Crazyflie's thrust is not limited to 0.575 N).
+        let run = flown(&s);
+        assert!(run.iter().all(|(_, thrust)| *thrust <= 0.575));
+        assert_eq!(run, flown(&r));
+        let mut paper = r.clone();
+        paper.controller.thrust_max_n = Some(20.0);
+        if let crate::scenario::ControlLaw::MpcHinf { hinf, .. } = &mut paper.controller.law {
+            hinf.wu = Some(1.5);
+        }
+        assert_ne!(flown(&paper), run);
+    }
+
+    #[test]
+    fn an_explicit_key_wins_over_the_preset() {
+        let mut s = in_code(VehiclePreset::Crazyflie, 0.1);
+        s.controller.thrust_max_n = Some(0.5);
+        s.plant.cross_inertia_kg_m2 = Some([0.0; 3]);
+        let r = s.resolved();
+        assert_eq!(r.controller.thrust_max_n, Some(0.5));
+        assert_eq!(r.controller.hinf().unwrap().wu, Some(100.0));
+        assert_eq!(r.plant.cross_inertia_kg_m2, Some([0.0; 3]));
+        // Without a preset, the paper's values (the defaults of every key before presets).
+        let mut p = in_code(VehiclePreset::Paper, 0.1);
+        p.vehicle.preset = None;
+        let r = p.resolved();
+        assert_eq!(r.controller.thrust_max_n, Some(20.0));
+        assert_eq!(r.controller.hinf().unwrap().wu, Some(1.5));
+        assert_eq!(r.plant.cross_inertia_kg_m2, Some([2.0e-4, 4.0e-4, 3.0e-4]));
+        // A backstepping controller has no `hinf` to tune.
+        p.controller
+            .set_kind(crate::scenario::ControllerKind::Backstepping);
+        assert!(p.resolved().controller.hinf().is_none());
+    }
 
     #[cfg(feature = "toml")]
     #[test]
-    fn a_preset_tuning_fills_only_missing_controller_keys() {
-        let mut doc: toml::Table = "[vehicle]\npreset = \"crazyflie\"\n[controller.hinf]\nw1 = 0.2"
-            .parse()
-            .unwrap();
-        apply_preset_tuning(&mut doc);
-        assert_eq!(doc["controller"]["thrust_max_n"].as_float(), Some(0.575));
-        assert_eq!(doc["controller"]["hinf"]["wu"].as_float(), Some(100.0));
-        let cross = doc["plant"]["cross_inertia_kg_m2"].as_array().unwrap();
-        assert!((cross[0].as_float().unwrap() - 2e-4 * 1.43e-5 / 0.004).abs() < 1e-15);
-        let mut doc: toml::Table =
-            "[vehicle]\npreset = \"crazyflie\"\n[controller]\nkind = \"backstepping\"\nthrust_max_n = 0.5"
-                .parse()
-                .unwrap();
-        apply_preset_tuning(&mut doc);
-        assert_eq!(doc["controller"]["thrust_max_n"].as_float(), Some(0.5));
-        assert!(doc["controller"].get("hinf").is_none());
-        let mut doc: toml::Table = "name = \"x\"".parse().unwrap();
-        apply_preset_tuning(&mut doc);
-        assert!(doc.get("controller").is_none());
+    fn a_file_and_code_with_the_same_preset_resolve_the_same() {
+        use crate::scenario::load::{parse, Source};
+        let text = "name = \"in-code\"\nduration_s = 0.5\n[vehicle]\npreset = \"crazyflie\"\n\
+                    [plant]\nkind = \"rotors\"\n[path]\nkind = \"circle\"\n";
+        let file = parse(
+            &Source {
+                name: "t".into(),
+                text: text.into(),
+            },
+            &[],
+        )
+        .unwrap();
+        let code = in_code(VehiclePreset::Crazyflie, 0.5);
+        assert_eq!(file, code);
+        assert_eq!(file.resolved(), code.resolved());
+        // Explicit keys in the file win.
+        let file = parse(
+            &Source {
+                name: "t".into(),
+                text: format!(
+                    "{text}[controller]\nthrust_max_n = 0.5\n[controller.hinf]\nw1 = 0.2\n"
+                ),
+            },
+            &[],
+        )
+        .unwrap();
+        let r = file.resolved();
+        assert_eq!(r.controller.thrust_max_n, Some(0.5));
+        assert_eq!(r.controller.hinf().unwrap().wu, Some(100.0));
+        assert_eq!(r.controller.hinf().unwrap().w1, 0.2);
     }
 }

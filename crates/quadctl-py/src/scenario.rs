@@ -68,7 +68,7 @@ impl PyScenario {
     /// The scenario file at `path`, validated.
     fn read_file(py: Python<'_>, path: PathBuf) -> PyResult<Self> {
         let path = utf8(py, &path)?;
-        Self::read(py, move || load::read_file(&path))
+        Self::read(py, move || load::from_file(std::path::Path::new(&path)))
     }
 
     /// The scenario as a TOML document, every default written out (what `to_toml` writes).
@@ -140,7 +140,7 @@ impl PyScenario {
     /// `ScenarioError` (key None) listing the built-in names for an unknown name.
     #[staticmethod]
     fn builtin(py: Python<'_>, name: String) -> PyResult<Self> {
-        Self::read(py, move || load::read_builtin(&name))
+        Self::read(py, move || load::builtin(&name))
     }
 
     /// The scenario file at `path` (a str or a path-like), always a file, even when it is

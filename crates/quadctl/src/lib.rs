@@ -83,6 +83,7 @@ pub mod docs;
 pub mod error;
 pub mod grid;
 pub mod integrate;
+pub mod kind_keys;
 pub mod metrics;
 pub mod model;
 #[cfg(feature = "serde")]
@@ -94,6 +95,8 @@ pub mod scenario;
 pub mod sensors;
 pub mod signals;
 pub mod sim;
+#[cfg(feature = "toml")]
+pub mod source;
 pub mod wind;
 
 pub use error::{ConfigError, ControlError, Rule};

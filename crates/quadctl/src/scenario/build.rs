@@ -22,7 +22,9 @@ use crate::wind::WindField;
 pub(super) fn cascade(ctx: &Context<'_>) -> Result<Box<dyn Controller>, ConfigError> {
     let (vehicle, timing) = (ctx.vehicle, ctx.timing);
     let c = &ctx.scenario.controller;
-    let command_limits = c.limits()?;
+    // The keys the vehicle preset tunes, where the scenario leaves them unset.
+    let tuning = ctx.scenario.vehicle.tuning();
+    let command_limits = c.limits(&tuning)?;
     let (dt, h_att) = (timing.position_step(), timing.attitude_step());
     let integral = c.integral();
     let position_key = param_key("timing.position_step_s");
@@ -39,7 +41,7 @@ pub(super) fn cascade(ctx: &Context<'_>) -> Result<Box<dyn Controller>, ConfigEr
                     .map_err(|e| e.at(position_key("controller.esspc")))?,
             ),
             Box::new(
-                HinfAttitude::new(vehicle, hinf, h_att, integral)
+                HinfAttitude::new(vehicle, &hinf.tuning(&tuning), h_att, integral)
                     .map_err(|e| e.at(attitude_key("controller.hinf")))?,
             ),
         ),

@@ -33,8 +33,8 @@ pub use kinds::{KindTable, SensorsConfig};
 pub use path::{CircleConfig, PathConfig, PathKind, PiecesConfig};
 pub use plant_kind::PlantKind;
 pub use tables::{
-    ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, InitialConfig,
-    SimulationConfig, TerminationConfig, TimingConfig,
+    ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, HinfConfig,
+    InitialConfig, SimulationConfig, TerminationConfig, TimingConfig,
 };
 pub use vehicle::{ActuatorKind, PlantConfig, PlantModelConfig, VehicleConfig};
 pub use wind::{TurbulenceConfig, TurbulenceModel, WindConfig, WindGustConfig};
@@ -94,10 +94,15 @@ pub struct Scenario {
 impl Scenario {
     /// The scenario with every default written out (what `scenario.toml` records, so that
     /// running it repeats the run exactly). The tables hold every key of their kind with its
-    /// default already; `[vehicle]` is filled in here.
+    /// default already; `[vehicle]` and the keys its preset tunes (`controller.thrust_max_n`,
+    /// `controller.hinf.wu`, `plant.cross_inertia_kg_m2`, see [`vehicle::tuning`]) are filled in
+    /// here.
     pub fn resolved(&self) -> Self {
+        let tuning = self.vehicle.tuning();
         let mut r = self.clone();
         r.vehicle = self.vehicle.resolved(self.plant.kind());
+        r.plant = self.plant.tuned(&tuning);
+        r.controller = self.controller.tuned(&tuning);
         r
     }
 

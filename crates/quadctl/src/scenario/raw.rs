@@ -19,64 +19,17 @@
 
 use super::disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 use super::path::{CircleConfig, PathConfig, PathKind, PiecesConfig};
-use super::tables::{ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName};
+use super::tables::{
+    ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, HinfConfig,
+};
 use crate::control::backstepping::BacksteppingGains;
-use crate::control::{EsspcTuning, HinfTuning};
-use crate::error::word_list;
+use crate::control::EsspcTuning;
+use crate::kind_keys::{KindError, KindKeys};
 use crate::model::Channel;
 use crate::path::{PieceConfig, PieceKind, PieceShape};
 use crate::scenario::wind::WindGustConfig;
 use crate::wind::WindAxis;
 use serde::Deserialize;
-use std::fmt;
-
-/// Why a table does not fit its `kind`; serde reports it at the table's key.
-#[derive(Debug, Clone, PartialEq)]
-pub struct KindError(String);
-
-impl fmt::Display for KindError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-/// The keys of one kind of table.
-struct Kind {
-    /// `a path`, `a piece`, …
-    what: &'static str,
-    /// The kind's word.
-    name: &'static str,
-    /// Every key it takes, `kind` first.
-    keys: &'static [&'static str],
-}
-
-impl Kind {
-    /// Refuses the first key present that this kind does not take.
-    fn only(&self, present: &[(&'static str, bool)]) -> Result<(), KindError> {
-        match present
-            .iter()
-            .find(|(key, there)| *there && !self.keys.contains(key))
-        {
-            Some((key, _)) => Err(KindError(format!(
-                "`{key}` is not a key of {} of kind \"{}\" (it takes {})",
-                self.what,
-                self.name,
-                word_list(self.keys)
-            ))),
-            None => Ok(()),
-        }
-    }
-
-    /// The value of a key this kind requires.
-    fn required<T>(&self, key: &str, value: Option<T>) -> Result<T, KindError> {
-        value.ok_or_else(|| {
-            KindError(format!(
-                "`{key}` is required for {} of kind \"{}\"",
-                self.what, self.name
-            ))
-        })
-    }
-}
 
 /// `[path]` as the union of its kinds' keys.
 #[derive(Deserialize)]
@@ -111,10 +64,10 @@ impl TryFrom<PathRaw> for PathConfig {
         ];
         Ok(match r.kind {
             PathKind::Circle => {
-                Kind {
-                    what: "a path",
-                    name: "circle",
-                    keys: &[
+                KindKeys::new(
+                    "a path",
+                    "circle",
+                    &[
                         "kind",
                         "center_m",
                         "radius_m",
@@ -123,7 +76,7 @@ impl TryFrom<PathRaw> for PathConfig {
                         "period_s",
                         "yaw_rad",
                     ],
-                }
+                )
                 .only(&present)?;
                 let d = CircleConfig::default();
                 PathConfig::Circle(CircleConfig {
@@ -136,11 +89,11 @@ impl TryFrom<PathRaw> for PathConfig {
                 })
             }
             PathKind::Pieces => {
-                let kind = Kind {
-                    what: "a path",
-                    name: "pieces",
-                    keys: &["kind", "start_m", "start_yaw_rad", "piece"],
-                };
+                let kind = KindKeys::new(
+                    "a path",
+                    "pieces",
+                    &["kind", "start_m", "start_yaw_rad", "piece"],
+                );
                 kind.only(&present)?;
                 PathConfig::Pieces(PiecesConfig {
                     start_m: kind.required("start_m", r.start_m)?,
@@ -182,11 +135,7 @@ impl TryFrom<PieceRaw> for PieceConfig {
             ("center_m", r.center_m.is_some()),
             ("sweep_rad", r.sweep_rad.is_some()),
         ];
-        let kind = |name, keys| Kind {
-            what: "a piece",
-            name,
-            keys,
-        };
+        let kind = |name, keys| KindKeys::new("a piece", name, keys);
         const TO: &[&str] = &["kind", "duration_s", "yaw_rad", "to_m"];
         let shape = match r.kind {
             PieceKind::Hold => {
@@ -273,11 +222,7 @@ impl<C> DisturbanceRaw<C> {
             ("frequency_hz", r.frequency_hz.is_some()),
             ("phase_rad", r.phase_rad.is_some()),
         ];
-        let kind = |keys| Kind {
-            what: "a disturbance",
-            name: r.kind.name(),
-            keys,
-        };
+        let kind = |keys| KindKeys::new("a disturbance", r.kind.name(), keys);
         let profile = match r.kind {
             DisturbanceKind::Step => {
                 let k = kind(&["channel", "kind", "start_s", "value"]);
@@ -335,12 +280,7 @@ impl TryFrom<FilterRaw> for FilterConfig {
                 omega_rad_s: r.omega_rad_s.unwrap_or(30.0),
             },
             FilterKindName::None => {
-                Kind {
-                    what: "a filter",
-                    name: "none",
-                    keys: &["kind"],
-                }
-                .only(&present)?;
+                KindKeys::new("a filter", "none", &["kind"]).only(&present)?;
                 FilterConfig::None
             }
         })
@@ -360,7 +300,7 @@ pub struct ControllerRaw {
     anti_windup: Option<bool>,
     filter: Option<FilterConfig>,
     esspc: Option<EsspcTuning>,
-    hinf: Option<HinfTuning>,
+    hinf: Option<HinfConfig>,
     backstepping: Option<BacksteppingGains>,
     custom: Option<serde_json::Map<String, serde_json::Value>>,
 }
@@ -397,12 +337,7 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
                     "filter",
                     "custom",
                 ];
-                Kind {
-                    what: "a controller",
-                    name: "registered",
-                    keys: KEYS,
-                }
-                .only(&present)?;
+                KindKeys::new("a controller", "registered", KEYS).only(&present)?;
                 ControlLaw::Registered(super::KindTable {
                     kind: word,
                     custom: r.custom.take().unwrap_or_default(),
@@ -415,7 +350,7 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
             integral_action: r.integral_action.unwrap_or(d.integral_action),
             tilt_max_rad: r.tilt_max_rad.unwrap_or(d.tilt_max_rad),
             thrust_min_n: r.thrust_min_n.unwrap_or(d.thrust_min_n),
-            thrust_max_n: r.thrust_max_n.unwrap_or(d.thrust_max_n),
+            thrust_max_n: r.thrust_max_n,
             anti_windup: r.anti_windup.unwrap_or(d.anti_windup),
             filter: r.filter.unwrap_or_default(),
             law,
@@ -443,12 +378,7 @@ impl ControllerConfig {
                     "esspc",
                     "hinf",
                 ];
-                Kind {
-                    what: "a controller",
-                    name: kind.name(),
-                    keys: KEYS,
-                }
-                .only(present)?;
+                KindKeys::new("a controller", kind.name(), KEYS).only(present)?;
                 ControlLaw::MpcHinf {
                     esspc: r.esspc.clone().unwrap_or_default(),
                     hinf: r.hinf.unwrap_or_default(),
@@ -465,12 +395,7 @@ impl ControllerConfig {
                     "filter",
                     "backstepping",
                 ];
-                Kind {
-                    what: "a controller",
-                    name: kind.name(),
-                    keys: KEYS,
-                }
-                .only(present)?;
+                KindKeys::new("a controller", kind.name(), KEYS).only(present)?;
                 ControlLaw::Backstepping {
                     backstepping: r.backstepping.clone().unwrap_or_default(),
                 }

@@ -172,7 +172,7 @@ pub fn run(
     let sim = s.build().map_err(config_error)?;
     let trace_columns = sim.trace_columns();
     let names: Vec<&'static str> = trace_columns.names().collect();
-    let capacity = ColumnWriter::rows_for(sim.timing.steps, s.simulation.log_every);
+    let capacity = ColumnWriter::rows_for(sim.timing.steps(), s.simulation.log_every);
 
     // The trace: one (columns, rows) table in a Rust vector, written row block by row block
     // while the run goes, with the GIL released, then handed to numpy without a copy; each

@@ -109,10 +109,7 @@ fn fly(case: Case) -> RunOutput {
             Vector3::zeros(),
         )
         .into(),
-        limits: ValidityLimits {
-            max_position_error: 1e6,
-            ..ValidityLimits::default()
-        },
+        limits: ValidityLimits::new(1e6).unwrap(),
         measure_control_time: false,
     };
     let out = sim.run();
@@ -229,7 +226,7 @@ fn actuator_clamps_are_honoured_and_logged_as_applied() {
     let mut saturated_rows = 0;
     for r in &out.trace.rows {
         for i in 0..3 {
-            assert!(r.torque_body[i].abs() <= limits.torque_max[i]);
+            assert!(r.torque_body[i].abs() <= limits.torque_max()[i]);
         }
         if r.actuator_saturated {
             saturated_rows += 1;

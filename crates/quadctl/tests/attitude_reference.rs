@@ -123,10 +123,9 @@ fn hinf_law_matches_reference_vectors() {
         wu: f(&h["wu"]),
     };
     let inertia = vec3(&h["inertia_kg_m2"]);
-    let vehicle = VehicleParams {
-        inertia,
-        ..VehicleParams::paper()
-    };
+    let paper = VehicleParams::paper();
+    let vehicle =
+        VehicleParams::new(paper.mass(), paper.arm_length(), paper.gravity(), inertia).unwrap();
     let cases = h["cases"].as_array().unwrap();
     assert!(!cases.is_empty());
     for (n, c) in cases.iter().enumerate() {

@@ -74,8 +74,12 @@ fn cascade_feedback() -> [[f64; 3]; 6] {
         .unwrap()
         .feedback_matrices(&terms)
         .unwrap();
-    let xy = [v.gravity * kxy[0], v.gravity * kxy[1], v.gravity * kxy[2]];
-    let z = [kz[0] / v.mass, kz[1] / v.mass, kz[2] / v.mass];
+    let xy = [
+        v.gravity() * kxy[0],
+        v.gravity() * kxy[1],
+        v.gravity() * kxy[2],
+    ];
+    let z = [kz[0] / v.mass(), kz[1] / v.mass(), kz[2] / v.mass()];
     let att = |i: usize| [k.k_p[(i, i)], k.k_d[(i, i)], k.k_i[(i, i)]];
     [xy, xy, z, att(0), att(1), att(2)]
 }

@@ -72,9 +72,9 @@ impl PositionController for Pair {
         }
         if let Some(p) = self.flown.last_qp_command() {
             let l = &self.limits;
-            let excess = (p.thrust - l.thrust_max).max(l.thrust_min - p.thrust);
+            let excess = (p.thrust - l.thrust_max()).max(l.thrust_min() - p.thrust);
             log.thrust_excess = log.thrust_excess.max(excess);
-            log.tilt_excess = log.tilt_excess.max(p.u_bar.norm() - l.tilt_max.sin());
+            log.tilt_excess = log.tilt_excess.max(p.u_bar.norm() - l.tilt_max().sin());
             log.clamp_change = log.clamp_change.max((a.thrust - p.thrust).abs());
         }
         if let Some(snapshots) = self.flown.qp_snapshots() {
@@ -332,8 +332,8 @@ fn rate_limits_hold_and_an_unreachable_one_is_dropped_and_counted() {
     c.update(&m, &r).unwrap();
     let q = c.last_qp_command().unwrap();
     let limits = s.controller.limits().unwrap();
-    assert!(q.thrust <= limits.thrust_max + 1e-9 && q.thrust >= limits.thrust_min - 1e-9);
-    assert!(q.u_bar.norm() <= limits.tilt_max.sin() + 1e-12);
+    assert!(q.thrust <= limits.thrust_max() + 1e-9 && q.thrust >= limits.thrust_min() - 1e-9);
+    assert!(q.u_bar.norm() <= limits.tilt_max().sin() + 1e-12);
     let stats = c.qp_stats().unwrap();
     assert_eq!(stats.height.infeasible_count, 1, "{stats:?}");
     assert_eq!(stats.xy.infeasible_count, 1, "{stats:?}");

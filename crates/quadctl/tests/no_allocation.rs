@@ -76,11 +76,7 @@ fn controller_steps_allocate_nothing() {
     let mut esspc_split = Esspc::new(&v, &tuning, &limits, 0.05, IntegralAction::On).unwrap();
     // The constrained E-SSPC (S30–S32) with every kind of row, on limits tight enough that rows
     // are active at this measurement: the QP path allocates nothing either.
-    let tight = CommandLimits {
-        thrust_min: 0.0,
-        thrust_max: 7.3,
-        tilt_max: 0.02,
-    };
+    let tight = CommandLimits::new(0.0, 7.3, 0.02).unwrap();
     let qp = ConstraintSettings {
         constraints: Constraints::Qp,
         thrust_rate_max_n_s: Some(5.0),

@@ -136,7 +136,7 @@ fn a_run_without_a_trace_gives_the_metrics_and_rows_of_the_run_with_one() {
         let full = sim.run();
         let mut sink = (
             MetricsAccumulator::new(sim.timing.plant_step()),
-            ThinnedRows::new(100, sim.timing.steps),
+            ThinnedRows::new(100, sim.timing.steps()),
         );
         let end = sim.run_with(&mut sink);
         assert_eq!(end.termination, full.termination);

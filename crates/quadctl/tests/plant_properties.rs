@@ -89,7 +89,7 @@ fn hover_is_an_equilibrium_of_the_uncertain_plant() {
         Vector3::zeros(),
     );
     let input = AppliedInput {
-        thrust: params.mass * params.gravity,
+        thrust: params.mass() * params.gravity(),
         torque_body: Vector3::zeros(),
         saturation: Saturation::default(),
     };
@@ -193,8 +193,8 @@ fn design_translational_dynamics_equal_the_plants_acceleration() {
         let design_acc = translational_acceleration(
             &EulerTrig::new(&eta),
             thrust,
-            vehicle.mass,
-            vehicle.gravity,
+            vehicle.mass(),
+            vehicle.gravity(),
             &force,
         );
         assert!(
@@ -219,7 +219,7 @@ fn plant_inertia_is_scaled_diagonal_plus_cross_terms() {
         -3e-4,
         0.7 * 0.0084,
     );
-    assert!((p.inertia - want).amax() < 1e-18);
-    assert!((p.mass - 1.3 * 0.74).abs() < 1e-15);
-    assert!((p.inertia * p.inertia_inverse - Matrix3::identity()).amax() < 1e-12);
+    assert!((p.inertia() - want).amax() < 1e-18);
+    assert!((p.mass() - 1.3 * 0.74).abs() < 1e-15);
+    assert!((p.inertia() * p.inertia_inverse() - Matrix3::identity()).amax() < 1e-12);
 }

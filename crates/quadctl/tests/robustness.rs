@@ -346,9 +346,9 @@ proptest! {
         for _ in 0..3 {
             for out in [c.esspc.update(&m, &r).unwrap(), c.bs_position.update(&m, &r).unwrap()] {
                 prop_assert!(out.thrust.is_finite() && out.attitude.iter().all(|a| a.is_finite()));
-                prop_assert!(out.thrust >= limits.thrust_min && out.thrust <= limits.thrust_max);
+                prop_assert!(out.thrust >= limits.thrust_min() && out.thrust <= limits.thrust_max());
                 let tilt = (out.attitude[0].cos() * out.attitude[1].cos()).acos();
-                prop_assert!(tilt <= limits.tilt_max + 1e-12);
+                prop_assert!(tilt <= limits.tilt_max() + 1e-12);
             }
             let input = AttitudeInput {
                 eta: m.eta,

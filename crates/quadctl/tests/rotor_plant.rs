@@ -99,7 +99,7 @@ fn hover_speed_with_aero_off_is_an_equilibrium_for_10_s() {
         let plant = plant_of(preset, false, None);
         let omega = plant
             .rotors()
-            .hover_speed(plant.body().mass * plant.body().gravity);
+            .hover_speed(plant.body().mass() * plant.body().gravity());
         let start = RotorState {
             body: PlantState::from_euler(
                 Vector3::new(1.0, -2.0, 3.0),

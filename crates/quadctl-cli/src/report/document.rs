@@ -81,7 +81,7 @@ impl Results<'_> {
                 ),
                 format!(
                     "Actuator: thrust in [{}, {}] N, body torques within ±[{}, {}, {}] N·m; controller tilt limit {} rad.",
-                    num(a.thrust_min), num(a.thrust_max), num(a.torque_max[0]), num(a.torque_max[1]), num(a.torque_max[2]), num(c.tilt_max_rad)
+                    num(a.thrust_min()), num(a.thrust_max()), num(a.torque_max()[0]), num(a.torque_max()[1]), num(a.torque_max()[2]), num(c.tilt_max_rad)
                 ),
                 format!(
                     "Attitude references: a third-order reference filter, ωf = {} rad/s, gives φr, θr, ψr and their derivatives; attitude errors are measured against it.",

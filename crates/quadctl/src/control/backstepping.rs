@@ -193,7 +193,7 @@ impl BacksteppingPosition {
     /// The position part for the design `vehicle`, updated every `step` = Δt \[s\].
     ///
     /// # Errors
-    /// A bad gain (`x[1]`, …), `step` not > 0 (`step`); bad vehicle or limits with their keys.
+    /// A bad gain (`x[1]`, …), `step` not > 0 (`step`).
     pub fn new(
         vehicle: &VehicleParams,
         gains: &BacksteppingGains,
@@ -201,8 +201,6 @@ impl BacksteppingPosition {
         step: f64,
         integral: IntegralAction,
     ) -> Result<Self, ParamError> {
-        vehicle.validate()?;
-        limits.validate()?;
         Ok(Self {
             vehicle: *vehicle,
             gains: gains.position(integral.enabled())?,
@@ -239,8 +237,8 @@ impl PositionController for BacksteppingPosition {
                 self.chi.value()[i],
             )
         });
-        let mass = self.vehicle.mass;
-        let g = self.vehicle.gravity;
+        let mass = self.vehicle.mass();
+        let g = self.vehicle.gravity();
         let cos_tilt = m.eta[0].cos() * m.eta[1].cos();
         let (thrust, thrust_limited) = self.limits.clamp_thrust(mass * (g + v.z) / cos_tilt);
         // The floor guards the division when a downward step asks for near free fall
@@ -258,7 +256,7 @@ impl PositionController for BacksteppingPosition {
             u_bar,
             m.eta[2],
             r.yaw,
-            self.limits.tilt_max,
+            self.limits.tilt_max(),
         )?;
         // χ after the control of this sample; anti-windup freezes χx, χy at the tilt limit and
         // χz at the thrust limit (docs/control.md §2).
@@ -280,16 +278,15 @@ impl BacksteppingAttitude {
     /// The attitude part for the design `vehicle`, updated every `h_att` \[s\].
     ///
     /// # Errors
-    /// A bad gain (`phi[1]`, …), `h_att` not > 0 (`step`); a bad vehicle with its keys.
+    /// A bad gain (`phi[1]`, …), `h_att` not > 0 (`step`).
     pub fn new(
         vehicle: &VehicleParams,
         gains: &BacksteppingGains,
         h_att: f64,
         integral: IntegralAction,
     ) -> Result<Self, ParamError> {
-        vehicle.validate()?;
         Ok(Self {
-            inertia: vehicle.inertia,
+            inertia: vehicle.inertia(),
             gains: gains.attitude(integral.enabled())?,
             chi: Integrator::new(h_att, integral)?,
         })

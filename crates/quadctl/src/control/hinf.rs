@@ -80,7 +80,8 @@ impl HinfGains {
     ///
     /// # Errors
     /// A weight that is not finite, ω1, ω2, ωu not > 0, ω3 < 0, or a tuning whose gains
-    /// overflow; the parameter is named `w1`, `w2`, `w3` or `wu`.
+    /// overflow (or whose a or ωu⁻² underflow to 0); the parameter is named `w1`, `w2`, `w3` or
+    /// `wu`.
     pub fn new(tuning: &HinfTuning, integral: IntegralAction) -> Result<Self, ParamError> {
         let w1 = check::positive("w1", tuning.w1)?;
         let w2 = check::positive("w2", tuning.w2)?;
@@ -93,13 +94,20 @@ impl HinfGains {
             wu_inv2: 1.0 / (wu * wu),
         };
         // Extreme tunings (ω1 = 1e-300, ωu = 1e-200) overflow the gains: refuse them here
-        // rather than fly a NaN.
-        for (name, v) in [("w1", gains.a), ("w1", gains.b), ("wu", gains.wu_inv2)] {
-            if !v.is_finite() {
+        // rather than fly a NaN. So are those that underflow a or ωu⁻² to 0 (ωu = 1e300): the
+        // law would lose its damping.
+        for (name, v, min) in [
+            ("w1", gains.a, f64::MIN_POSITIVE),
+            ("w1", gains.b, 0.0),
+            ("wu", gains.wu_inv2, f64::MIN_POSITIVE),
+        ] {
+            if !(v.is_finite() && v >= min) {
                 return Err(ParamError::new(
                     name,
                     crate::error::Rule::Other(
-                        "this tuning overflows the gains a, b or 1/wu^2 of (S21)".into(),
+                        "this tuning overflows the gains a, b or 1/wu^2 of (S21), or \
+                         underflows a or 1/wu^2 to 0"
+                            .into(),
                     ),
                 ));
             }
@@ -167,15 +175,13 @@ impl HinfAttitude {
     /// A controller for the design `vehicle`, updated every `h_att` \[s\].
     ///
     /// # Errors
-    /// A bad tuning (`w1` … `wu`, see [`HinfGains::new`]), `h_att` not > 0 (`step`); a bad
-    /// vehicle with its own key.
+    /// A bad tuning (`w1` … `wu`, see [`HinfGains::new`]), `h_att` not > 0 (`step`).
     pub fn new(
         vehicle: &VehicleParams,
         tuning: &HinfTuning,
         h_att: f64,
         integral: IntegralAction,
     ) -> Result<Self, ParamError> {
-        vehicle.validate()?;
         Ok(Self {
             gains: HinfGains::new(tuning, integral)?,
             model: vehicle.rotational_model(),

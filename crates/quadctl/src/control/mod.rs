@@ -91,6 +91,7 @@ pub mod filter;
 pub mod hinf;
 pub mod integrator;
 pub mod inversion;
+pub mod limits;
 pub mod reference;
 
 pub use cascade::Cascade;
@@ -98,78 +99,12 @@ pub use esspc::{Esspc, EsspcTuning};
 pub use filter::{AttitudeFilter, AttitudeReference, FilterKind};
 pub use hinf::{HinfAttitude, HinfGains, HinfTuning};
 pub use integrator::IntegralAction;
+pub use limits::CommandLimits;
 
-use crate::error::{check, ConfigError, ControlError, Rule};
+use crate::error::ControlError;
 use crate::model::Measurement;
 use crate::path::PathSample;
 use nalgebra::Vector3;
-
-/// The position controller's own limits (`[controller]`: `thrust_min_n`, `thrust_max_n`,
-/// `tilt_max_rad`). A controller never reads the plant's actuator settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CommandLimits {
-    /// Lowest commanded thrust \[N\].
-    pub thrust_min: f64,
-    /// Highest commanded thrust \[N\].
-    pub thrust_max: f64,
-    /// Largest total tilt acos(cθ cφ) commanded \[rad\], in (0, π/2).
-    pub tilt_max: f64,
-}
-
-impl Default for CommandLimits {
-    /// U1 ∈ [0, 20] N, tilt ≤ 0.5 rad.
-    fn default() -> Self {
-        Self {
-            thrust_min: 0.0,
-            thrust_max: 20.0,
-            tilt_max: 0.5,
-        }
-    }
-}
-
-impl CommandLimits {
-    /// Checks the limits.
-    ///
-    /// # Errors
-    /// A [`ConfigError`] at `controller.thrust_min_n` / `controller.thrust_max_n` for a
-    /// non-finite bound or thrust_min ≥ thrust_max, at `controller.tilt_max_rad` for a tilt
-    /// outside (0, π/2).
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        check::finite("controller.thrust_min_n", self.thrust_min)?;
-        check::finite("controller.thrust_max_n", self.thrust_max)?;
-        if self.thrust_min >= self.thrust_max {
-            return Err(ConfigError::new(
-                "controller.thrust_min_n",
-                Rule::Other(format!(
-                    "must be < controller.thrust_max_n = {}, got {}",
-                    self.thrust_max, self.thrust_min
-                )),
-            ));
-        }
-        check::open_interval(
-            "controller.tilt_max_rad",
-            self.tilt_max,
-            0.0,
-            std::f64::consts::FRAC_PI_2,
-            "(0, pi/2)",
-        )?;
-        Ok(())
-    }
-
-    /// U1 clamped to the limits, and whether the clamp was active (S19 step 1). A non-finite
-    /// thrust becomes NaN, never a limit value (`f64::clamp` would turn +∞ into the maximum),
-    /// so it reaches the finiteness guard of (S19) (a `controller_error`).
-    #[inline]
-    pub fn clamp_thrust(&self, thrust: f64) -> (f64, bool) {
-        if !thrust.is_finite() {
-            return (f64::NAN, false);
-        }
-        (
-            thrust.clamp(self.thrust_min, self.thrust_max),
-            thrust < self.thrust_min || thrust > self.thrust_max,
-        )
-    }
-}
 
 /// What a position controller commands at one outer update.
 #[derive(Debug, Clone, Copy, PartialEq)]

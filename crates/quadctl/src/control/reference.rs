@@ -52,15 +52,15 @@ pub fn reference_inputs(
     vehicle: &VehicleParams,
     mode: ReferenceThrust,
 ) -> ReferenceInputs {
-    let m = vehicle.mass;
+    let m = vehicle.mass();
     let acc = r.acceleration;
     let thrust = match mode {
-        ReferenceThrust::Paper => m * (acc.z + vehicle.gravity),
+        ReferenceThrust::Paper => m * (acc.z + vehicle.gravity()),
         ReferenceThrust::Exact => {
-            m * (acc.x * acc.x + acc.y * acc.y + (acc.z + vehicle.gravity).powi(2)).sqrt()
+            m * (acc.x * acc.x + acc.y * acc.y + (acc.z + vehicle.gravity()).powi(2)).sqrt()
         }
     };
-    let divisor = thrust.max(THRUST_DIVISOR_FLOOR * m * vehicle.gravity);
+    let divisor = thrust.max(THRUST_DIVISOR_FLOOR * m * vehicle.gravity());
     ReferenceInputs {
         thrust,
         ux: m * acc.x / divisor,
@@ -103,7 +103,8 @@ mod tests {
         ] {
             let r = reference_inputs(&sample(acc), &v, mode);
             let tilt = (1.0 - r.ux * r.ux - r.uy * r.uy).sqrt();
-            let got = Vector3::new(r.ux, r.uy, tilt) * r.thrust / v.mass - Vector3::z() * v.gravity;
+            let got =
+                Vector3::new(r.ux, r.uy, tilt) * r.thrust / v.mass() - Vector3::z() * v.gravity();
             assert!((got - acc).amax() < tol, "{mode:?}: {got} vs {acc}");
         }
     }

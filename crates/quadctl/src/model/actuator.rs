@@ -12,15 +12,17 @@ use super::kinematics::EulerTrig;
 use crate::error::{check, ConfigError, Rule};
 use nalgebra::Vector3;
 
-/// Limits of the `ideal` actuator.
+/// Limits of the `ideal` actuator. Valid by construction ([`ActuatorLimits::new`]): finite
+/// thrust bounds with U1,min < U1,max, torque bounds finite and > 0, so the clamps of (S9)
+/// never meet an empty or NaN interval.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorLimits {
     /// Lowest thrust U1 \[N\].
-    pub thrust_min: f64,
+    thrust_min: f64,
     /// Highest thrust U1 \[N\].
-    pub thrust_max: f64,
+    thrust_max: f64,
     /// |τ_b,i| ≤ torque_max\[i\] [N·m], body axes.
-    pub torque_max: Vector3<f64>,
+    torque_max: Vector3<f64>,
 }
 
 impl Default for ActuatorLimits {
@@ -73,24 +75,51 @@ impl AppliedInput {
 }
 
 impl ActuatorLimits {
-    /// Checks the limits (keys of the `[plant]` table).
+    /// The limits U1 ∈ \[thrust_min, thrust_max\] \[N\] and |τ_b,i| ≤ torque_max\[i\] [N·m]
+    /// (keys of the `[plant]` table).
     ///
     /// # Errors
     /// A [`ConfigError`] at `plant.thrust_min_n` / `plant.thrust_max_n` for a non-finite bound
     /// or U1,min ≥ U1,max, at `plant.torque_max_n_m[i]` for a bound that is not finite and > 0.
-    pub fn validate(&self) -> Result<(), ConfigError> {
-        check::finite("plant.thrust_min_n", self.thrust_min)?;
-        check::finite("plant.thrust_max_n", self.thrust_max)?;
-        if self.thrust_min >= self.thrust_max {
+    pub fn new(
+        thrust_min: f64,
+        thrust_max: f64,
+        torque_max: Vector3<f64>,
+    ) -> Result<Self, ConfigError> {
+        check::finite("plant.thrust_min_n", thrust_min)?;
+        check::finite("plant.thrust_max_n", thrust_max)?;
+        if thrust_min >= thrust_max {
             return Err(ConfigError::new(
                 "plant.thrust_min_n",
                 Rule::Other(format!(
-                    "must be < plant.thrust_max_n = {}, got {}",
-                    self.thrust_max, self.thrust_min
+                    "must be < plant.thrust_max_n = {thrust_max}, got {thrust_min}"
                 )),
             ));
         }
-        check::positive_all("plant.torque_max_n_m", self.torque_max.as_slice())
+        check::positive_all("plant.torque_max_n_m", torque_max.as_slice())?;
+        Ok(Self {
+            thrust_min,
+            thrust_max,
+            torque_max,
+        })
+    }
+
+    /// Lowest thrust U1 \[N\].
+    #[inline]
+    pub fn thrust_min(&self) -> f64 {
+        self.thrust_min
+    }
+
+    /// Highest thrust U1 \[N\].
+    #[inline]
+    pub fn thrust_max(&self) -> f64 {
+        self.thrust_max
+    }
+
+    /// Body torque bounds [N·m]: |τ_b,i| ≤ torque_max\[i\].
+    #[inline]
+    pub fn torque_max(&self) -> Vector3<f64> {
+        self.torque_max
     }
 
     /// (S9): τ_b,cmd = W(η)⁻ᵀ τ_ηa, then U1 and each τ_b,i clamped. `trig` is of the measured η

@@ -165,11 +165,11 @@ pub(crate) fn rigid_body_rates(
     torque_b: &Vector3<f64>,
     wrench: &Wrench,
 ) -> Flat {
-    let m = params.mass;
-    let acc = (force_w - m * params.gravity * Vector3::z() + wrench.force_w) / m;
+    let m = params.mass();
+    let acc = (force_w - m * params.gravity() * Vector3::z() + wrench.force_w) / m;
     let q_dot = x.q * Quaternion::from_imag(x.w) * 0.5;
-    let j_w = params.inertia * x.w;
-    let w_dot = params.inertia_inverse * (torque_b - x.w.cross(&j_w) + wrench.torque_b);
+    let j_w = params.inertia() * x.w;
+    let w_dot = params.inertia_inverse() * (torque_b - x.w.cross(&j_w) + wrench.torque_b);
     Flat {
         p: x.v,
         v: acc,

@@ -57,12 +57,7 @@ impl VehiclePreset {
             VehiclePreset::Hummingbird => (0.5, 0.17, Vector3::new(3.65e-3, 3.68e-3, 7.03e-3)),
             VehiclePreset::Crazyflie => (0.03, 0.043, Vector3::new(1.43e-5, 1.43e-5, 2.89e-5)),
         };
-        VehicleParams {
-            mass,
-            arm_length,
-            gravity: 9.81,
-            inertia,
-        }
+        VehicleParams::known(mass, arm_length, 9.81, inertia)
     }
 
     /// Its rotor layout (`plus` for the paper's vehicle, `x` for RotorPy's).
@@ -75,7 +70,7 @@ impl VehiclePreset {
 
     /// The rotors: layout at the vehicle's arm length and the coefficients of the table.
     pub fn rotors(self) -> RotorParams {
-        let arm = self.vehicle().arm_length;
+        let arm = self.vehicle().arm_length();
         let layout = self.layout();
         let (k_eta, k_m, speed_max, motor_tau, (k_d, k_z, k_h, drag)) = match self {
             VehiclePreset::Paper => (2.2222e-6, 5.42e-8, 1500.0, 0.005, HUMMINGBIRD_AERO),
@@ -120,13 +115,18 @@ impl std::str::FromStr for VehiclePreset {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::PlantParams;
 
     #[test]
     fn presets_are_valid_and_can_hover_with_margin() {
         for p in VehiclePreset::ALL {
             let v = p.vehicle();
             let r = p.rotors();
-            v.validate().unwrap();
+            // `VehicleParams::known` is checked here: every preset passes the constructor.
+            let checked =
+                VehicleParams::new(v.mass(), v.arm_length(), v.gravity(), v.inertia()).unwrap();
+            assert_eq!(checked, v);
+            PlantParams::nominal(&v).unwrap();
             r.validate().unwrap();
             let max_thrust = 4.0 * r.k_eta * r.speed_max * r.speed_max;
             assert!(

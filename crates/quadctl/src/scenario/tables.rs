@@ -120,7 +120,7 @@ pub struct TerminationConfig {
 impl Default for TerminationConfig {
     fn default() -> Self {
         Self {
-            max_position_error_m: ValidityLimits::default().max_position_error,
+            max_position_error_m: ValidityLimits::default().max_position_error(),
         }
     }
 }
@@ -131,13 +131,7 @@ impl TerminationConfig {
     /// # Errors
     /// A [`ConfigError`] at `termination.max_position_error_m` when it is not finite and > 0.
     pub fn limits(&self) -> Result<ValidityLimits, ConfigError> {
-        Ok(ValidityLimits {
-            max_position_error: check::positive(
-                "termination.max_position_error_m",
-                self.max_position_error_m,
-            )?,
-            ..ValidityLimits::default()
-        })
+        ValidityLimits::new(self.max_position_error_m)
     }
 }
 
@@ -305,9 +299,9 @@ impl Default for ControllerConfig {
         let l = CommandLimits::default();
         Self {
             integral_action: true,
-            tilt_max_rad: l.tilt_max,
-            thrust_min_n: l.thrust_min,
-            thrust_max_n: l.thrust_max,
+            tilt_max_rad: l.tilt_max(),
+            thrust_min_n: l.thrust_min(),
+            thrust_max_n: l.thrust_max(),
             anti_windup: false,
             filter: FilterConfig::default(),
             law: ControlLaw::default(),
@@ -363,12 +357,6 @@ impl ControllerConfig {
     /// # Errors
     /// A limit that is not finite, a minimum not below the maximum, a tilt outside (0, π/2).
     pub fn limits(&self) -> Result<CommandLimits, ConfigError> {
-        let l = CommandLimits {
-            thrust_min: self.thrust_min_n,
-            thrust_max: self.thrust_max_n,
-            tilt_max: self.tilt_max_rad,
-        };
-        l.validate()?;
-        Ok(l)
+        CommandLimits::new(self.thrust_min_n, self.thrust_max_n, self.tilt_max_rad)
     }
 }

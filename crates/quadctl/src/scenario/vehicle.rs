@@ -132,14 +132,12 @@ impl VehicleConfig {
     /// A value that is not finite and > 0, with its key.
     pub fn params(&self) -> Result<VehicleParams, ConfigError> {
         let p = self.preset().vehicle();
-        let v = VehicleParams {
-            mass: self.mass_kg.unwrap_or(p.mass),
-            arm_length: self.arm_length_m.unwrap_or(p.arm_length),
-            gravity: self.gravity_m_s2.unwrap_or(p.gravity),
-            inertia: self.inertia_kg_m2.map(Vector3::from).unwrap_or(p.inertia),
-        };
-        v.validate()?;
-        Ok(v)
+        VehicleParams::new(
+            self.mass_kg.unwrap_or(p.mass()),
+            self.arm_length_m.unwrap_or(p.arm_length()),
+            self.gravity_m_s2.unwrap_or(p.gravity()),
+            self.inertia_kg_m2.map(Vector3::from).unwrap_or(p.inertia()),
+        )
     }
 
     /// The allocation mode (default `clip`).
@@ -156,7 +154,7 @@ impl VehicleConfig {
     pub fn rotor_params(&self) -> Result<RotorParams, ConfigError> {
         let preset = self.preset().rotors();
         let r = self;
-        let arm = self.params()?.arm_length;
+        let arm = self.params()?.arm_length();
         let spins = r.rotor_spin.unwrap_or(*preset.geometry.spins());
         let geometry = match (r.rotor_positions_m, r.rotor_layout) {
             (Some(_), Some(_)) => {
@@ -217,10 +215,10 @@ impl VehicleConfig {
     pub fn resolved(&self, kind: PlantKind) -> Self {
         let mut r = self.clone();
         let p = self.preset().vehicle();
-        r.mass_kg.get_or_insert(p.mass);
-        r.arm_length_m.get_or_insert(p.arm_length);
-        r.gravity_m_s2.get_or_insert(p.gravity);
-        r.inertia_kg_m2.get_or_insert(p.inertia.into());
+        r.mass_kg.get_or_insert(p.mass());
+        r.arm_length_m.get_or_insert(p.arm_length());
+        r.gravity_m_s2.get_or_insert(p.gravity());
+        r.inertia_kg_m2.get_or_insert(p.inertia().into());
         if kind == PlantKind::Rotors {
             if let Ok(rotors) = self.rotor_params() {
                 let k = &mut r;
@@ -287,9 +285,9 @@ impl PlantModelConfig {
         let a = ActuatorLimits::default();
         PlantModelConfig::Ideal {
             actuator: ActuatorKind::Ideal,
-            thrust_min_n: a.thrust_min,
-            thrust_max_n: a.thrust_max,
-            torque_max_n_m: a.torque_max.into(),
+            thrust_min_n: a.thrust_min(),
+            thrust_max_n: a.thrust_max(),
+            torque_max_n_m: a.torque_max().into(),
         }
     }
 
@@ -460,15 +458,7 @@ impl PlantConfig {
                 thrust_max_n,
                 torque_max_n_m,
                 ..
-            } => {
-                let a = ActuatorLimits {
-                    thrust_min: thrust_min_n,
-                    thrust_max: thrust_max_n,
-                    torque_max: Vector3::from(torque_max_n_m),
-                };
-                a.validate()?;
-                Ok(a)
-            }
+            } => ActuatorLimits::new(thrust_min_n, thrust_max_n, Vector3::from(torque_max_n_m)),
             PlantModelConfig::Rotors { .. } => Ok(ActuatorLimits::default()),
         }
     }
@@ -529,7 +519,7 @@ pub struct PresetTuning {
 
 /// The tuning of `preset`: the paper's for `paper`, scaled for the others.
 pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
-    let ratio = preset.vehicle().inertia.x / VehiclePreset::Paper.vehicle().inertia.x;
+    let ratio = preset.vehicle().inertia().x / VehiclePreset::Paper.vehicle().inertia().x;
     let cross_inertia_kg_m2 = [2.0e-4 * ratio, 4.0e-4 * ratio, 3.0e-4 * ratio];
     match preset {
         VehiclePreset::Paper => PresetTuning {
@@ -622,8 +612,8 @@ mod tests {
             ..VehicleConfig::default()
         };
         let p = v.params().unwrap();
-        assert_eq!(p.mass, 0.6);
-        assert_eq!(p.inertia, VehiclePreset::Hummingbird.vehicle().inertia);
+        assert_eq!(p.mass(), 0.6);
+        assert_eq!(p.inertia(), VehiclePreset::Hummingbird.vehicle().inertia());
         v.k_eta_n_s2 = Some(6e-6);
         let r = v.rotor_params().unwrap();
         assert_eq!(r.k_eta, 6e-6);
@@ -695,7 +685,7 @@ mod tests {
         let e = parse("coefficient_scale = 1.1").unwrap_err();
         assert!(e.to_string().contains("`coefficient_scale`"), "{e}");
         let ideal = parse("thrust_max_n = 10.0").unwrap();
-        assert_eq!(ideal.actuator().unwrap().thrust_max, 10.0);
+        assert_eq!(ideal.actuator().unwrap().thrust_max(), 10.0);
         // Round trip through TOML.
         let text = toml::to_string(&PlantConfig {
             model: PlantModelConfig::rotors(),

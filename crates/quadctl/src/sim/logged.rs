@@ -15,7 +15,7 @@ impl Simulation {
         let h = self.timing.plant_step();
         let mut sink = (
             MetricsAccumulator::new(h).with_allocation(self.allocation()),
-            ThinnedRows::new(log_every, self.timing.steps),
+            ThinnedRows::new(log_every, self.timing.steps()),
         );
         let end = self.run_with(&mut sink);
         let (acc, rows) = sink;

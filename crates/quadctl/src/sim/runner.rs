@@ -136,7 +136,7 @@ impl Simulation {
         // Reserve the whole trace up front so the loop never reallocates; if the allocator
         // refuses (a very long run), grow as needed instead of aborting.
         let mut rows = Vec::new();
-        let _ = rows.try_reserve_exact(self.timing.steps as usize + 1);
+        let _ = rows.try_reserve_exact(self.timing.steps() as usize + 1);
         let end = self.run_with(&mut rows);
         let trace = Trace {
             rows,
@@ -161,15 +161,15 @@ impl Simulation {
     pub fn run_with(&mut self, sink: &mut impl RowSink) -> RunEnd {
         let timing = self.timing;
         let h = timing.plant_step();
-        let n = timing.steps;
+        let n = timing.steps();
         let mut times = ControlTimes::default();
         if self.measure_control_time {
             times
                 .position_us
-                .reserve(((n / timing.position_every) + 1) as usize);
+                .reserve(((n / timing.position_every()) + 1) as usize);
             times
                 .attitude_us
-                .reserve(((n / timing.attitude_every) + 1) as usize);
+                .reserve(((n / timing.attitude_every()) + 1) as usize);
         }
 
         let mut state = self.initial;
@@ -203,7 +203,7 @@ impl Simulation {
 
         for k in 0..n {
             let t = timing.time(k);
-            let position_update = k % timing.position_every == 0;
+            let position_update = k % timing.position_every() == 0;
             let mut failure: Option<ControlError> = None;
             if position_update {
                 let start = self.measure_control_time.then(Instant::now);
@@ -219,10 +219,10 @@ impl Simulation {
                     times.position_us.push(s.elapsed().as_secs_f64() * 1e6);
                 }
             }
-            let attitude_update = k % timing.attitude_every == 0;
+            let attitude_update = k % timing.attitude_every() == 0;
             if failure.is_none() && attitude_update {
                 let timed = self.measure_control_time
-                    && (k / timing.attitude_every).is_multiple_of(ATTITUDE_TIMING_EVERY);
+                    && (k / timing.attitude_every()).is_multiple_of(ATTITUDE_TIMING_EVERY);
                 let start = timed.then(Instant::now);
                 let (reference, result) = self.controller.attitude_update(
                     &m,
@@ -321,13 +321,13 @@ impl Simulation {
         }
         let eta = m.eta;
         for (i, name) in [(0, "φ"), (1, "θ")] {
-            if eta[i].abs() >= self.limits.max_tilt {
+            if eta[i].abs() >= self.limits.max_tilt() {
                 return Some((
                     DivergenceReason::Tilt,
                     format!(
                         "|{name}| = {:.4} rad reached the limit π/2 − 0.05 = {:.4} rad",
                         eta[i].abs(),
-                        self.limits.max_tilt
+                        self.limits.max_tilt()
                     ),
                 ));
             }
@@ -336,7 +336,7 @@ impl Simulation {
         // Fast path: ‖d‖² well inside the limit (the 1 % margin is far above the rounding of
         // either form of ‖d‖), so the scaled norm below would not exceed it either.
         let n2 = d.norm_squared();
-        let inside = 0.99 * self.limits.max_position_error;
+        let inside = 0.99 * self.limits.max_position_error();
         if n2 < inside * inside {
             return None;
         }
@@ -347,13 +347,13 @@ impl Simulation {
         } else {
             scale
         };
-        if error > self.limits.max_position_error {
+        if error > self.limits.max_position_error() {
             return Some((
                 DivergenceReason::Position,
                 format!(
                     "position error {} m exceeds termination.max_position_error_m = {} m",
                     crate::error::show(&((error * 1e3).round() / 1e3)),
-                    self.limits.max_position_error
+                    self.limits.max_position_error()
                 ),
             ));
         }

@@ -1,6 +1,6 @@
 //! How a run ends (docs/simulation.md §6, S11).
 
-use crate::error::ControlError;
+use crate::error::{check, ConfigError, ControlError};
 use std::fmt;
 
 /// Why a run stopped early.
@@ -83,19 +83,54 @@ impl fmt::Display for Termination {
     }
 }
 
-/// The plant's validity set (S11).
+/// |φ|, |θ| must stay below this \[rad\] (S11): π/2 − 0.05.
+pub const MAX_TILT: f64 = std::f64::consts::FRAC_PI_2 - 0.05;
+
+/// The plant's validity set (S11). Valid by construction ([`ValidityLimits::new`]): the tilt
+/// bound is (S11)'s, the position bound finite and > 0 (a NaN bound, which would silently
+/// disable the check, is refused).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ValidityLimits {
     /// |φ|, |θ| must stay below this \[rad\] (π/2 − 0.05).
-    pub max_tilt: f64,
+    max_tilt: f64,
     /// ‖p − p_ref‖ must stay at or below this \[m\] (default 50).
-    pub max_position_error: f64,
+    max_position_error: f64,
+}
+
+impl ValidityLimits {
+    /// The set of (S11) with ‖p − p_ref‖ ≤ `max_position_error` \[m\]
+    /// (`termination.max_position_error_m`).
+    ///
+    /// # Errors
+    /// A [`ConfigError`] at `termination.max_position_error_m` when it is not finite and > 0.
+    pub fn new(max_position_error: f64) -> Result<Self, ConfigError> {
+        Ok(Self {
+            max_tilt: MAX_TILT,
+            max_position_error: check::positive(
+                "termination.max_position_error_m",
+                max_position_error,
+            )?,
+        })
+    }
+
+    /// |φ|, |θ| must stay below this \[rad\] ([`MAX_TILT`]).
+    #[inline]
+    pub fn max_tilt(&self) -> f64 {
+        self.max_tilt
+    }
+
+    /// ‖p − p_ref‖ must stay at or below this \[m\].
+    #[inline]
+    pub fn max_position_error(&self) -> f64 {
+        self.max_position_error
+    }
 }
 
 impl Default for ValidityLimits {
+    /// The tilt of (S11), ‖p − p_ref‖ ≤ 50 m.
     fn default() -> Self {
         Self {
-            max_tilt: std::f64::consts::FRAC_PI_2 - 0.05,
+            max_tilt: MAX_TILT,
             max_position_error: 50.0,
         }
     }

@@ -6,17 +6,19 @@ use crate::grid;
 /// Most plant steps in one run: the trace (≈ 300 B a row) stays within a few GB.
 pub const MAX_STEPS: u64 = 10_000_000;
 
-/// h, h_att = attitude_every · h, Δt = position_every · h, T = steps · h.
+/// h, h_att = attitude_every · h, Δt = position_every · h, T = steps · h. Valid by
+/// construction ([`Timing::new`]): h finite and > 0, 1 ≤ attitude_every, position_every a
+/// multiple of attitude_every, 1 ≤ steps ≤ [`MAX_STEPS`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Timing {
     /// Plant step h [s].
     h: f64,
     /// h_att / h.
-    pub attitude_every: u64,
+    attitude_every: u64,
     /// Δt / h (a multiple of `attitude_every`).
-    pub position_every: u64,
+    position_every: u64,
     /// N = T / h.
-    pub steps: u64,
+    steps: u64,
 }
 
 impl Timing {
@@ -96,6 +98,24 @@ impl Timing {
         self.h
     }
 
+    /// h_att / h (≥ 1).
+    #[inline]
+    pub fn attitude_every(&self) -> u64 {
+        self.attitude_every
+    }
+
+    /// Δt / h (a multiple of [`Timing::attitude_every`]).
+    #[inline]
+    pub fn position_every(&self) -> u64 {
+        self.position_every
+    }
+
+    /// N = T / h (in 1..=[`MAX_STEPS`]).
+    #[inline]
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
     /// Attitude step h_att \[s\].
     pub fn attitude_step(&self) -> f64 {
         self.attitude_every as f64 * self.plant_step()
@@ -126,7 +146,7 @@ mod tests {
     fn default_rates_give_integer_counts() {
         let t = Timing::new(0.001, 0.001, 0.05, 40.0).unwrap();
         assert_eq!(
-            (t.attitude_every, t.position_every, t.steps),
+            (t.attitude_every(), t.position_every(), t.steps()),
             (1, 50, 40_000)
         );
         assert_eq!(t.time(40_000), 40.0);

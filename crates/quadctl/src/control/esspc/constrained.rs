@@ -669,9 +669,9 @@ impl Constrained {
         axis.fill_qp(beta, x, &mut q.problem, 0);
         for j in 0..nu {
             q.row(2 * j)[j] = 1.0;
-            q.problem.bound_mut()[2 * j] = limits.thrust_max - u1r;
+            q.problem.bound_mut()[2 * j] = limits.thrust_max() - u1r;
             q.row(2 * j + 1)[j] = -1.0;
-            q.problem.bound_mut()[2 * j + 1] = u1r - limits.thrust_min;
+            q.problem.bound_mut()[2 * j + 1] = u1r - limits.thrust_min();
         }
         let rate = self.settings.thrust_rate_max_n_s;
         if let Some(rate) = rate {
@@ -727,7 +727,7 @@ impl Constrained {
             .map_err(|e| qp_error(e, controller))?;
         x_axis.fill_qp(beta, sx, &mut q.problem, 0);
         y_axis.fill_qp(beta, sy, &mut q.problem, nu);
-        let radius = limits.tilt_max.sin() * (std::f64::consts::PI / per as f64).cos();
+        let radius = limits.tilt_max().sin() * (std::f64::consts::PI / per as f64).cos();
         for j in 0..nu {
             for (m, a) in self.faces.iter().enumerate() {
                 let i = j * per + m;

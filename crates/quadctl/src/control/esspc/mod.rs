@@ -177,8 +177,7 @@ impl Esspc {
     ///
     /// # Errors
     /// The first bad parameter, named in the tuning's terms (`height.horizon`, `xy.q[1]`,
-    /// `terminal`, `step`); a bad vehicle or limits with their own keys; a bad constraint
-    /// setting with its full key (`controller.esspc.tilt_faces`, (S31)–(S32)).
+    /// `terminal`, `step`); a bad constraint setting with its full key (`controller.esspc.tilt_faces`, (S31)–(S32)).
     pub fn new(
         vehicle: &VehicleParams,
         tuning: &EsspcTuning,
@@ -186,8 +185,6 @@ impl Esspc {
         step: f64,
         integral: IntegralAction,
     ) -> Result<Self, ParamError> {
-        vehicle.validate()?;
-        limits.validate()?;
         let step = check::positive("step", step)?;
         let h = &tuning.height;
         check::non_negative_all("height.q", &h.q)?;
@@ -208,7 +205,7 @@ impl Esspc {
         let height = AxisMpc::new(&AxisDesign {
             step,
             integral: integral.enabled(),
-            b_hover: step / vehicle.mass,
+            b_hover: step / vehicle.mass(),
             q: h.q,
             r: h.r,
             horizon: h.horizon,
@@ -220,7 +217,7 @@ impl Esspc {
             AxisMpc::new(&AxisDesign {
                 step,
                 integral: integral.enabled(),
-                b_hover: step * vehicle.gravity,
+                b_hover: step * vehicle.gravity(),
                 q,
                 r,
                 horizon: xy.horizon,
@@ -416,7 +413,7 @@ impl PositionController for Esspc {
             u_bar,
             m.eta[2],
             r.yaw,
-            self.limits.tilt_max,
+            self.limits.tilt_max(),
         )?;
         if let Some(c) = &mut self.constrained {
             command.tilt_limited |= tilt_at_qp_limit;
@@ -424,7 +421,7 @@ impl PositionController for Esspc {
                 thrust: refs.thrust + u_z,
                 u_bar,
             };
-            c.record(qp, thrust, self.limits.tilt_max);
+            c.record(qp, thrust, self.limits.tilt_max());
         }
         // σ after the control of this sample (S13); anti-windup freezes σz at the thrust limit
         // and σx, σy at the tilt limit (docs/control.md §2).

@@ -13,7 +13,7 @@
 //! Order within an inner update: **use, then advance** — the controller receives the state at
 //! t_k, then the filter is advanced to t_k + h_att with ηc(t_k) held.
 
-use crate::error::{check, ParamError};
+use crate::error::{check, ParamError, Rule};
 use crate::model::kinematics::wrap_angle;
 use nalgebra::{Matrix3, Vector3};
 
@@ -73,13 +73,27 @@ impl AttitudeFilter {
     /// [`AttitudeFilter::reset`] with the measured attitude before a run.
     ///
     /// # Errors
-    /// `h_att` (parameter `step`) or ωf (`omega`) not finite and > 0.
+    /// `h_att` (parameter `step`) or ωf (`omega`) not finite and > 0, or ωf h_att so large that
+    /// Φ of (S20) overflows (`omega`).
     pub fn new(kind: FilterKind, h_att: f64) -> Result<Self, ParamError> {
         check::positive("step", h_att)?;
         let (transition, input) = match kind {
             FilterKind::ThirdOrder { omega } => {
                 check::positive("omega", omega)?;
-                Self::discretise(omega, h_att)
+                let (phi, gamma) = Self::discretise(omega, h_att);
+                // ωf h so large that the polynomial of Φ overflows before e^{−ωf h} reaches 0.
+                if !phi.iter().chain(gamma.iter()).all(|v| v.is_finite()) {
+                    return Err(ParamError::new(
+                        "omega",
+                        Rule::Other(format!(
+                            "omega = {} rad/s at a step of {} s overflows the discretisation \
+                             of (S20)",
+                            crate::error::show(&omega),
+                            crate::error::show(&h_att)
+                        )),
+                    ));
+                }
+                (phi, gamma)
             }
             FilterKind::None => (Matrix3::zeros(), Vector3::zeros()),
         };

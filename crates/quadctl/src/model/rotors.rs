@@ -32,7 +32,7 @@ use super::params::PlantParams;
 use super::plant::{rigid_body_rates, Flat, PlantState};
 use super::rotor_geometry::{RotorGeometry, ROTORS};
 use crate::error::check;
-use crate::error::ConfigError;
+use crate::error::{ConfigError, Rule};
 use crate::integrate::rk4_step;
 use nalgebra::{UnitQuaternion, Vector3, Vector4};
 use std::ops::{Add, Mul};
@@ -162,8 +162,9 @@ impl RotorPlant {
     /// of (S25) (`plant.aero`).
     ///
     /// # Errors
-    /// Invalid rotor coefficients (see [`RotorParams::validate`]) or a `coefficient_scale` not
-    /// finite and > 0 (`plant.coefficient_scale`).
+    /// Invalid rotor coefficients (see [`RotorParams::validate`]), or a `coefficient_scale` not
+    /// finite and > 0 or that scales k_η or k_m out of the finite numbers > 0
+    /// (`plant.coefficient_scale`).
     pub fn new(
         body: PlantParams,
         rotors: &RotorParams,
@@ -175,6 +176,18 @@ impl RotorPlant {
         let mut rotors = *rotors;
         rotors.k_eta *= coefficient_scale;
         rotors.k_m *= coefficient_scale;
+        // A scale that overflows or underflows the coefficients (1e300 · 1e10) is refused.
+        for (name, v) in [("k_eta", rotors.k_eta), ("k_m", rotors.k_m)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ConfigError::new(
+                    "plant.coefficient_scale",
+                    Rule::Other(format!(
+                        "scales {name} to {}, which must be finite and > 0",
+                        crate::error::show(&v)
+                    )),
+                ));
+            }
+        }
         Ok(Self { body, rotors, aero })
     }
 

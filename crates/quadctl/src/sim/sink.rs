@@ -44,7 +44,7 @@ impl ThinnedRows {
     pub fn new(every: u64, steps: u64) -> Self {
         let every = every.max(1);
         let mut rows = Vec::new();
-        let _ = rows.try_reserve_exact((steps / every + 2) as usize);
+        let _ = rows.try_reserve_exact((steps / every).saturating_add(2) as usize);
         Self {
             every,
             rows,

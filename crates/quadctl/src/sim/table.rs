@@ -55,7 +55,7 @@ impl<'a> ColumnWriter<'a> {
     /// `every`, and row `steps` if it is not one.
     pub fn rows_for(steps: u64, every: u64) -> usize {
         let every = every.max(1);
-        (steps / every + 1 + u64::from(!steps.is_multiple_of(every))) as usize
+        (steps / every).saturating_add(1 + u64::from(!steps.is_multiple_of(every))) as usize
     }
 
     /// A writer of `columns` into `table`, `rows` rows per column, keeping every `every`-th

@@ -167,6 +167,10 @@ pub fn turbulence_axes(mean_wind: &Vector3<f64>) -> [Vector3<f64>; 3] {
     [u, Vector3::new(-u.y, u.x, 0.0), Vector3::z()]
 }
 
+/// The largest |entry| of the block matrix [`ContinuousFilter::discretise`] exponentiates:
+/// its tenth power, which the exponential's error estimate forms, stays finite.
+pub const MAX_EXPONENT_ENTRY: f64 = 1e30;
+
 /// A shaping filter in state space, ẋ = A x + B ξ, y = C x (ξ unit white noise).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContinuousFilter {
@@ -215,6 +219,9 @@ impl ContinuousFilter {
 
     /// Van Loan's exact discretisation over a step `h` \[s\]: (Φ, Q) with Φ = e^{A h} and
     /// Q = ∫₀ʰ e^{A s} B Bᵀ e^{Aᵀ s} ds, from exp([[−A, B Bᵀ], [0, Aᵀ]] h) = [[·, Φ⁻¹Q], [0, Φᵀ]].
+    /// NaN matrices when an entry of that block matrix is not finite or beyond
+    /// [`MAX_EXPONENT_ENTRY`] (its matrix exponential would overflow, and the scaling and
+    /// squaring would not end).
     pub fn discretise(&self, h: f64) -> (DMatrix<f64>, DMatrix<f64>) {
         let n = self.a.nrows();
         let mut m = DMatrix::<f64>::zeros(2 * n, 2 * n);
@@ -223,6 +230,10 @@ impl ContinuousFilter {
             .copy_from(&(&self.b * self.b.transpose() * h));
         m.view_mut((n, n), (n, n))
             .copy_from(&(self.a.transpose() * h));
+        if !m.iter().all(|v| v.abs() <= MAX_EXPONENT_ENTRY) {
+            let nan = DMatrix::from_element(n, n, f64::NAN);
+            return (nan.clone(), nan);
+        }
         let e = m.exp();
         let phi = e.view((n, n), (n, n)).transpose();
         let q = &phi * e.view((0, n), (n, n));
@@ -256,6 +267,10 @@ impl<const N: usize> AxisFilter<N> {
     fn new(filter: &ContinuousFilter, h: f64, seed: u64, stream: u64) -> Option<Self> {
         let (phi, q) = filter.discretise(h);
         let p = filter.stationary_covariance()?;
+        let finite = |m: &DMatrix<f64>| m.iter().all(|v| v.is_finite());
+        if !(finite(&phi) && finite(&q) && finite(&p) && finite(&filter.c)) {
+            return None;
+        }
         let mut axis = Self {
             phi: SMatrix::from_fn(|i, j| phi[(i, j)]),
             increment: cholesky_lower(&q)?,

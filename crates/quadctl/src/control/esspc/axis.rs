@@ -85,8 +85,10 @@ impl AxisMpc {
     /// Builds the axis: A, b, Q, P (DARE or 0), F, G₀, H₀, L₀.
     ///
     /// # Errors
-    /// `horizon` outside [1, [`MAX_HORIZON`]], `control_horizon` outside [1, horizon], or a
-    /// DARE without a stabilising solution (parameter `terminal`).
+    /// `horizon` outside [1, [`MAX_HORIZON`]], `control_horizon` outside [1, horizon], `step`,
+    /// `b_hover` or `r` not finite and > 0, a `q[i]` not finite and ≥ 0, a DARE without a
+    /// stabilising solution (parameter `terminal`), or weights whose prediction matrices
+    /// overflow (parameter `b_hover`).
     pub fn new(d: &AxisDesign) -> Result<Self, ParamError> {
         check::count_in(
             "horizon",
@@ -102,6 +104,10 @@ impl AxisMpc {
             d.horizon,
             "horizon",
         )?;
+        check::positive("step", d.step)?;
+        check::positive("b_hover", d.b_hover)?;
+        check::non_negative_all("q", &d.q)?;
+        check::positive("r", d.r)?;
         let n = if d.integral { 3 } else { 2 };
         let dt = d.step;
         let a = if d.integral {
@@ -159,6 +165,21 @@ impl AxisMpc {
         }
         let h0 = g0.transpose() * &qbar_g;
         let l0 = g0.transpose() * &qbar_f;
+        // Finite weights can still overflow the products (q = 1e300, a huge b): refuse them.
+        if ![&f, &g0, &p, &h0, &l0]
+            .iter()
+            .all(|m| m.iter().all(|v| v.is_finite()))
+        {
+            return Err(ParamError::new(
+                "b_hover",
+                Rule::Other(format!(
+                    "the prediction matrices of q = {:?}, r = {r} and B = {} (from the vehicle \
+                     and the position step) overflow",
+                    &d.q[..n],
+                    crate::error::show(&d.b_hover)
+                )),
+            ));
+        }
         let nu = d.control_horizon;
         Ok(Self {
             a,

@@ -15,7 +15,7 @@
 //! at small Δt) takes a few dozen iterations, where the plain Riccati recursion takes thousands.
 //! The result is accepted only if its residual is small and A − B K is Schur stable.
 
-use nalgebra::DMatrix;
+use nalgebra::{DMatrix, Schur};
 
 /// Why the DARE could not be solved.
 #[derive(Debug, Clone, PartialEq)]
@@ -33,6 +33,8 @@ pub enum DareError {
 
 /// Iteration cap of the doubling algorithm (it converges quadratically).
 const MAX_ITERATIONS: usize = 200;
+/// Iteration cap of the Schur decomposition of A − B K (a 3 × 3 converges in a handful).
+const MAX_SCHUR_ITERATIONS: usize = 10_000;
 /// Relative change of Hₖ at which the iteration stops.
 const CONVERGENCE: f64 = 1e-14;
 
@@ -120,7 +122,14 @@ fn closed_loop_radius(
 ) -> Result<f64, DareError> {
     let k = lqr_gain(a, b, r, p).ok_or(DareError::Singular)?;
     let closed = a - b * k;
-    Ok(closed
+    // The QR iteration of an unbounded Schur decomposition need not end on a matrix with NaN
+    // or extreme entries: refuse those, and cap the iterations.
+    if !closed.iter().all(|v| v.is_finite()) {
+        return Err(DareError::NoConvergence);
+    }
+    let schur = Schur::try_new(closed, f64::EPSILON, MAX_SCHUR_ITERATIONS)
+        .ok_or(DareError::NoConvergence)?;
+    Ok(schur
         .complex_eigenvalues()
         .iter()
         .map(|l| l.norm())

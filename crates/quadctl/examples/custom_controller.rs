@@ -127,9 +127,9 @@ fn build(ctx: &ControllerContext<'_>) -> Result<Box<dyn Controller>, ConfigError
     let v = ctx.vehicle;
     Ok(Box::new(PdHover {
         gains,
-        mass: v.mass,
-        gravity: v.gravity,
-        inertia: v.inertia,
+        mass: v.mass(),
+        gravity: v.gravity(),
+        inertia: v.inertia(),
         period: ctx.timing.attitude_step(),
         record: ControlRecord::at_rest(Vector3::zeros()),
     }))

@@ -28,7 +28,7 @@ pub fn score(run: &RunOutput) -> Metrics {
 /// Runs `sim` keeping the rows `keep` says, and scores it from every row.
 pub fn run_scored(sim: &mut Simulation, keep: Keep) -> (RunOutput, Metrics) {
     let h = sim.timing().plant_step();
-    let steps = sim.timing().steps;
+    let steps = sim.timing().steps();
     let (rows, end, metrics) = match keep {
         Keep::Nothing => {
             let (end, metrics) = run_scored_into(sim, &mut Discard);

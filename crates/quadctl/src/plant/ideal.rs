@@ -88,7 +88,7 @@ impl Plant for IdealPlant {
             thrust: self.held.thrust,
             torque_body: self.held.torque_body,
             wrench: [
-                side(s.thrust, thrust, self.actuator.thrust_min),
+                side(s.thrust, thrust, self.actuator.thrust_min()),
                 side(s.torque[0], torque.x, 0.0),
                 side(s.torque[1], torque.y, 0.0),
                 side(s.torque[2], torque.z, 0.0),

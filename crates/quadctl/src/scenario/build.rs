@@ -64,7 +64,7 @@ pub(super) fn cascade(ctx: &Context<'_>) -> Result<Box<dyn Controller>, ConfigEr
             _ => "timing.attitude_step_s".into(),
         })
     })?;
-    let position_every = timing.position_every / timing.attitude_every;
+    let position_every = timing.position_every() / timing.attitude_every();
     Ok(Box::new(Cascade::new(
         name,
         position,

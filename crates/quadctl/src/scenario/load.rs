@@ -478,7 +478,7 @@ mod tests {
         assert_eq!(c.text, read_source("circle").unwrap().text);
         let e = builtin("circel").unwrap_err();
         assert!(
-            e.message.contains("no built-in scenario of that name"),
+            e.message.contains("no built-in scenario named \"circel\""),
             "{e}"
         );
         assert_eq!(e.key(), None);

@@ -121,7 +121,7 @@ pub struct TerminationConfig {
 impl Default for TerminationConfig {
     fn default() -> Self {
         Self {
-            max_position_error_m: ValidityLimits::default().max_position_error,
+            max_position_error_m: ValidityLimits::default().max_position_error(),
         }
     }
 }
@@ -132,13 +132,7 @@ impl TerminationConfig {
     /// # Errors
     /// A [`ConfigError`] at `termination.max_position_error_m` when it is not finite and > 0.
     pub fn limits(&self) -> Result<ValidityLimits, ConfigError> {
-        Ok(ValidityLimits {
-            max_position_error: check::positive(
-                "termination.max_position_error_m",
-                self.max_position_error_m,
-            )?,
-            ..ValidityLimits::default()
-        })
+        ValidityLimits::new(self.max_position_error_m)
     }
 }
 
@@ -373,8 +367,8 @@ impl Default for ControllerConfig {
         let l = CommandLimits::default();
         Self {
             integral_action: true,
-            tilt_max_rad: l.tilt_max,
-            thrust_min_n: l.thrust_min,
+            tilt_max_rad: l.tilt_max(),
+            thrust_min_n: l.thrust_min(),
             thrust_max_n: None,
             anti_windup: false,
             filter: FilterConfig::default(),
@@ -458,12 +452,10 @@ impl ControllerConfig {
     /// # Errors
     /// A limit that is not finite, a minimum not below the maximum, a tilt outside (0, π/2).
     pub fn limits(&self, preset: &PresetTuning) -> Result<CommandLimits, ConfigError> {
-        let l = CommandLimits {
-            thrust_min: self.thrust_min_n,
-            thrust_max: self.thrust_max(preset),
-            tilt_max: self.tilt_max_rad,
-        };
-        l.validate()?;
-        Ok(l)
+        CommandLimits::new(
+            self.thrust_min_n,
+            self.thrust_max(preset),
+            self.tilt_max_rad,
+        )
     }
 }

@@ -135,7 +135,7 @@ impl Simulation {
         // Reserve the whole trace up front so the loop never reallocates; if the allocator
         // refuses (a very long run), grow as needed instead of aborting.
         let mut rows = Vec::new();
-        let _ = rows.try_reserve_exact(self.timing.steps as usize + 1);
+        let _ = rows.try_reserve_exact(self.timing.steps() as usize + 1);
         let end = self.run_with(&mut rows);
         let trace = Trace {
             rows,
@@ -151,7 +151,7 @@ impl Simulation {
     pub fn run_with(&mut self, sink: &mut impl RowSink) -> RunEnd {
         let timing = self.timing;
         let h = timing.plant_step();
-        let n = timing.steps;
+        let n = timing.steps();
         let every = self.control_every;
         let mut times = ControlTimes::default();
         if self.measure_control_time {
@@ -317,13 +317,13 @@ impl Simulation {
         }
         let eta = m.eta;
         for (i, name) in [(0, "φ"), (1, "θ")] {
-            if eta[i].abs() >= self.limits.max_tilt {
+            if eta[i].abs() >= self.limits.max_tilt() {
                 return Some((
                     DivergenceReason::Tilt,
                     format!(
                         "|{name}| = {:.4} rad reached the limit π/2 − 0.05 = {:.4} rad",
                         eta[i].abs(),
-                        self.limits.max_tilt
+                        self.limits.max_tilt()
                     ),
                 ));
             }
@@ -332,7 +332,7 @@ impl Simulation {
         // Fast path: ‖d‖² well inside the limit (the 1 % margin is far above the rounding of
         // either form of ‖d‖), so the scaled norm below would not exceed it either.
         let n2 = d.norm_squared();
-        let inside = 0.99 * self.limits.max_position_error;
+        let inside = 0.99 * self.limits.max_position_error();
         if n2 < inside * inside {
             return None;
         }
@@ -343,13 +343,13 @@ impl Simulation {
         } else {
             scale
         };
-        if error > self.limits.max_position_error {
+        if error > self.limits.max_position_error() {
             return Some((
                 DivergenceReason::Position,
                 format!(
                     "position error {} m exceeds termination.max_position_error_m = {} m",
                     crate::error::show(&((error * 1e3).round() / 1e3)),
-                    self.limits.max_position_error
+                    self.limits.max_position_error()
                 ),
             ));
         }

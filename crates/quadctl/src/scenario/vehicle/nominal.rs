@@ -127,14 +127,12 @@ impl VehicleConfig {
     /// A value that is not finite and > 0, with its key.
     pub fn params(&self) -> Result<VehicleParams, ConfigError> {
         let p = self.preset().vehicle();
-        let v = VehicleParams {
-            mass: self.mass_kg.unwrap_or(p.mass),
-            arm_length: self.arm_length_m.unwrap_or(p.arm_length),
-            gravity: self.gravity_m_s2.unwrap_or(p.gravity),
-            inertia: self.inertia_kg_m2.map(Vector3::from).unwrap_or(p.inertia),
-        };
-        v.validate()?;
-        Ok(v)
+        VehicleParams::new(
+            self.mass_kg.unwrap_or(p.mass()),
+            self.arm_length_m.unwrap_or(p.arm_length()),
+            self.gravity_m_s2.unwrap_or(p.gravity()),
+            self.inertia_kg_m2.map(Vector3::from).unwrap_or(p.inertia()),
+        )
     }
 
     /// The allocation mode (default `clip`).
@@ -151,7 +149,7 @@ impl VehicleConfig {
     pub fn rotor_params(&self) -> Result<RotorParams, ConfigError> {
         let preset = self.preset().rotors();
         let r = self;
-        let arm = self.params()?.arm_length;
+        let arm = self.params()?.arm_length();
         let spins = r.rotor_spin.unwrap_or(*preset.geometry.spins());
         let geometry = match (r.rotor_positions_m, r.rotor_layout) {
             (Some(_), Some(_)) => {
@@ -212,10 +210,10 @@ impl VehicleConfig {
     pub fn resolved(&self, kind: PlantKind) -> Self {
         let mut r = self.clone();
         let p = self.preset().vehicle();
-        r.mass_kg.get_or_insert(p.mass);
-        r.arm_length_m.get_or_insert(p.arm_length);
-        r.gravity_m_s2.get_or_insert(p.gravity);
-        r.inertia_kg_m2.get_or_insert(p.inertia.into());
+        r.mass_kg.get_or_insert(p.mass());
+        r.arm_length_m.get_or_insert(p.arm_length());
+        r.gravity_m_s2.get_or_insert(p.gravity());
+        r.inertia_kg_m2.get_or_insert(p.inertia().into());
         if kind == PlantKind::Rotors {
             if let Ok(rotors) = self.rotor_params() {
                 let k = &mut r;
@@ -253,8 +251,8 @@ mod tests {
             ..VehicleConfig::default()
         };
         let p = v.params().unwrap();
-        assert_eq!(p.mass, 0.6);
-        assert_eq!(p.inertia, VehiclePreset::Hummingbird.vehicle().inertia);
+        assert_eq!(p.mass(), 0.6);
+        assert_eq!(p.inertia(), VehiclePreset::Hummingbird.vehicle().inertia());
         v.k_eta_n_s2 = Some(6e-6);
         let r = v.rotor_params().unwrap();
         assert_eq!(r.k_eta, 6e-6);

@@ -53,9 +53,9 @@ impl PlantModelConfig {
         let a = ActuatorLimits::default();
         PlantModelConfig::Ideal {
             actuator: ActuatorKind::Ideal,
-            thrust_min_n: a.thrust_min,
-            thrust_max_n: a.thrust_max,
-            torque_max_n_m: a.torque_max.into(),
+            thrust_min_n: a.thrust_min(),
+            thrust_max_n: a.thrust_max(),
+            torque_max_n_m: a.torque_max().into(),
         }
     }
 
@@ -230,15 +230,7 @@ impl PlantConfig {
                 thrust_max_n,
                 torque_max_n_m,
                 ..
-            } => {
-                let a = ActuatorLimits {
-                    thrust_min: thrust_min_n,
-                    thrust_max: thrust_max_n,
-                    torque_max: Vector3::from(torque_max_n_m),
-                };
-                a.validate()?;
-                Ok(a)
-            }
+            } => ActuatorLimits::new(thrust_min_n, thrust_max_n, Vector3::from(torque_max_n_m)),
             PlantModelConfig::Rotors { .. } => Ok(ActuatorLimits::default()),
         }
     }
@@ -345,7 +337,7 @@ mod tests {
         let e = parse("coefficient_scale = 1.1").unwrap_err();
         assert!(e.to_string().contains("`coefficient_scale`"), "{e}");
         let ideal = parse("thrust_max_n = 10.0").unwrap();
-        assert_eq!(ideal.actuator().unwrap().thrust_max, 10.0);
+        assert_eq!(ideal.actuator().unwrap().thrust_max(), 10.0);
         // Round trip through TOML.
         let text = toml::to_string(&PlantConfig {
             model: PlantModelConfig::rotors(),

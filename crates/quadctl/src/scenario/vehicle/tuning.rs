@@ -28,7 +28,7 @@ pub struct PresetTuning {
 
 /// The tuning of `preset`: the paper's for `paper`, scaled for the others.
 pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
-    let ratio = preset.vehicle().inertia.x / VehiclePreset::Paper.vehicle().inertia.x;
+    let ratio = preset.vehicle().inertia().x / VehiclePreset::Paper.vehicle().inertia().x;
     let cross_inertia_kg_m2 = [2.0e-4 * ratio, 4.0e-4 * ratio, 3.0e-4 * ratio];
     match preset {
         VehiclePreset::Paper => PresetTuning {
@@ -104,7 +104,7 @@ mod tests {
         assert_eq!((t.thrust_max_n, t.hinf_wu), (0.575, 100.0));
         assert_eq!(s.vehicle.tuning(), t);
         let tuning = s.vehicle.tuning();
-        assert_eq!(s.controller.limits(&tuning).unwrap().thrust_max, 0.575);
+        assert_eq!(s.controller.limits(&tuning).unwrap().thrust_max(), 0.575);
         assert_eq!(s.controller.hinf().unwrap().tuning(&tuning).wu, t.hinf_wu);
         assert_eq!(s.plant.cross_inertia(&tuning), t.cross_inertia_kg_m2);
         // Resolved, every tuned key is written out with the preset's value.

@@ -63,3 +63,9 @@ pub mod campaign {
 pub mod python {
     #![doc = include_str!("../../../docs/python.md")]
 }
+
+/// `docs/extending.md`: the open core — the types that flow, the traits, the registries, adding
+/// a controller, a plant, a sensor and a path.
+pub mod extending {
+    #![doc = include_str!("../../../docs/extending.md")]
+}

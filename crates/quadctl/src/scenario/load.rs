@@ -485,7 +485,8 @@ mod tests {
         // A file, even one named like a built-in: `circle` is no file here.
         let e = from_file(Path::new("circle")).unwrap_err();
         assert!(e.message.contains("cannot read the file"), "{e}");
-        let dir = std::env::temp_dir().join(format!("quadctl-load-{}", std::process::id()));
+        let dir =
+            std::env::temp_dir().join(format!("quadctl-load-own-function-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let file = dir.join("circle");
         let text = builtin("stretches").unwrap().text;

@@ -58,14 +58,29 @@ class Broken(PdHover):
 
 
 def main():
-    sc = quadctl.Scenario.load("circle").with_values({"duration_s": 10.0})
+    # The paper's circle, started on the path (the built-in starts 0.5 m off it, yawed).
+    sc = quadctl.Scenario.load("circle").with_values({
+        "duration_s": 10.0,
+        "initial.position_m": [0.5, 0.0, 1.0],
+        "initial.euler_rad": [0.0, 0.0, 0.0],
+    })
     controller = PdHover()
     run = quadctl.run(sc, controller=controller)
     print("PD in Python:", run.termination, "after", controller.updates, "updates")
-    print("  RMSE x, y, z [m]:", [round(run.metrics["rmse"][k], 4) for k in "xyz"])
+    t = run.trace["t_s"]
+    ex = run.trace["x_m"] - run.trace["x_ref_m"]
+    ey = run.trace["y_m"] - run.trace["y_ref_m"]
+    before = t < 5.0
+    print("  largest |error| before the first gust [m]:", round(float(np.abs(np.r_[ex[before], ey[before]]).max()), 5))
     assert run.metrics["controller"] == "python"
     assert controller.updates == 5000  # 10 s at 2 ms
-    assert max(run.metrics["rmse"][k] for k in "xyz") < 0.05
+    # Before the first gust (force_x = 1 N from 5 s) the PD tracks the circle closely ...
+    assert np.abs(np.r_[ex[before], ey[before]]).max() < 0.05
+    # ... after it, without integral action, x settles off by F / (m k_p) (the test can fail:
+    # a wrong thrust direction or sign would not give this number).
+    offset = 1.0 / (controller.mass * controller.kp)
+    print(f"  x offset at 10 s: {ex[-1]:.4f} m (F/(m kp) = {offset:.4f} m)")
+    assert abs(ex[-1] - offset) < 0.05 * offset
 
     broken = quadctl.run(sc, controller=Broken())
     print("A controller that raises:", broken.termination)

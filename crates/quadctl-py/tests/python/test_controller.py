@@ -76,8 +76,9 @@ def test_measurement_arrays_are_views_made_fresh_and_read_only_objects():
             return super().update(t, m, r)
 
     quadctl.run(short_circle(0.01), controller=Peek())
-    np.testing.assert_allclose(seen["q"], [1.0, 0.0, 0.0, 0.0])
-    np.testing.assert_allclose(seen["eta"], [0.0, 0.0, 0.0])
+    # The circle starts yawed by 0.5 rad: q = (cos 0.25, 0, 0, sin 0.25).
+    np.testing.assert_allclose(seen["q"], [np.cos(0.25), 0.0, 0.0, np.sin(0.25)], atol=1e-12)
+    np.testing.assert_allclose(seen["eta"], [0.0, 0.0, 0.5], atol=1e-12)
 
 
 def test_an_exception_ends_the_run_controller_error_with_the_message():

@@ -15,6 +15,12 @@ pub trait Sensors: Send + std::fmt::Debug {
     /// The measurement at `t` \[s\] of `state`; `exact` is that state as ideal sensors report
     /// it (with the actuator feedback of the last plant step), for a model to start from.
     fn measure(&mut self, t: f64, state: &TrueState, exact: &Measurement) -> Measurement;
+
+    /// Whether every measurement is `exact` itself (the simulator then hands the controller the
+    /// exact measurement without calling [`Sensors::measure`] or copying it). False by default.
+    fn is_exact(&self) -> bool {
+        false
+    }
 }
 
 /// `sensors.kind = "ideal"`: the exact measurement.
@@ -29,5 +35,9 @@ impl Sensors for Ideal {
     #[inline]
     fn measure(&mut self, _t: f64, _state: &TrueState, exact: &Measurement) -> Measurement {
         *exact
+    }
+
+    fn is_exact(&self) -> bool {
+        true
     }
 }

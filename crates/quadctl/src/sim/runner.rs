@@ -171,8 +171,14 @@ impl Simulation {
         // The exact measurement of the current state, computed once per step (it also serves
         // the validity check of the step before).
         let mut exact = Measurement::exact(0.0, self.plant.state(), held.feedback);
-        let mut m = self.sensors.measure(0.0, self.plant.state(), &exact);
-        self.controller.reset(&m);
+        // Exact sensing hands the controller `exact` itself (no call, no copy of the struct).
+        let exact_sensing = self.sensors.is_exact();
+        let mut sensed = if exact_sensing {
+            exact
+        } else {
+            self.sensors.measure(0.0, self.plant.state(), &exact)
+        };
+        self.controller.reset(&sensed);
         held.record = self.controller.record();
         let mut reference = self.path.sample(0.0);
         let mut actuation = Actuation::nan();
@@ -189,7 +195,8 @@ impl Simulation {
                 let timed =
                     self.measure_control_time && (k / every).is_multiple_of(ATTITUDE_TIMING_EVERY);
                 let start = timed.then(Instant::now);
-                match self.controller.update(t, &m, &reference) {
+                let m = if exact_sensing { &exact } else { &sensed };
+                match self.controller.update(t, m, &reference) {
                     Ok(a) => actuation = a,
                     Err(e) => {
                         actuation = Actuation::nan();
@@ -238,7 +245,9 @@ impl Simulation {
                 sink.push(&self.row(k + 1, t_next, &exact, &reference, &held, false));
                 return self.finish(times, diverged(reason, t_next, detail));
             }
-            m = self.sensors.measure(t_next, self.plant.state(), &exact);
+            if !exact_sensing {
+                sensed = self.sensors.measure(t_next, self.plant.state(), &exact);
+            }
         }
         // Row N: the final state, the reference at T, the controller's state as advanced by
         // step N − 1, the commands held from step N − 1; no controller runs at T.

@@ -291,6 +291,23 @@ impl Measurement {
         }
     }
 
+    /// [`Measurement::exact`] written into `self` field by field (the simulator's per-step update:
+    /// no temporary of the whole struct to copy). The other fields (IMU) are left as they are.
+    #[inline]
+    pub fn refresh_exact(&mut self, t: f64, state: &TrueState, feedback: ActuatorFeedback) {
+        let (eta, eta_dot, trig) = state.body.euler_with_trig();
+        self.t = t;
+        self.position = state.body.position;
+        self.velocity = state.body.velocity;
+        self.attitude = state.body.attitude;
+        self.body_rate = state.body.body_rate;
+        self.eta = eta;
+        self.eta_dot = eta_dot;
+        self.trig = trig;
+        self.rotor_speeds = state.rotor_speeds;
+        self.feedback = feedback;
+    }
+
     /// A measurement from position \[m\], velocity \[m/s\], Euler angles \[rad\] and Euler rates
     /// \[rad/s\] (for driving a controller by hand): q from η, ω = W η̇, no feedback.
     pub fn from_euler(
@@ -401,6 +418,23 @@ mod tests {
         let back = Measurement::from_euler(m.position, m.velocity, m.eta, m.eta_dot);
         assert!((back.body_rate - body.body_rate).amax() < 1e-12);
         assert!(m.is_finite() && back.is_finite());
+    }
+
+    #[test]
+    fn refreshing_in_place_gives_the_exact_measurement() {
+        let body = PlantState::from_euler(
+            Vector3::new(1.0, 2.0, 3.0),
+            Vector3::new(0.1, 0.2, 0.3),
+            Vector3::new(0.1, -0.2, 0.3),
+            Vector3::new(0.01, -0.02, 0.03),
+        );
+        let state = TrueState::new(body, Some(Vector4::repeat(400.0)));
+        let mut f = ActuatorFeedback::default();
+        f.wrench[0] = Limit::Upper;
+        let z = Vector3::zeros();
+        let mut m = Measurement::from_euler(z, z, z, z);
+        m.refresh_exact(0.25, &state, f);
+        assert_eq!(m, Measurement::exact(0.25, &state, f));
     }
 
     #[test]

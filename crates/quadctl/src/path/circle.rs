@@ -26,6 +26,47 @@ pub struct Circle {
     period: f64,
     /// Constant yaw ψr [rad].
     yaw: f64,
+    /// The products of r, a and ω that `sample` multiplies by sin and cos, formed once (in the
+    /// order `sample` once formed them at every call, so the bits are the same).
+    k: Products,
+}
+
+/// ω = 2π/period [rad/s] and its products with −r, r and a.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Products {
+    w: f64,
+    /// −r ω, r ω, a ω.
+    nrw: f64,
+    rw: f64,
+    aw: f64,
+    /// −r ω², a ω².
+    nrww: f64,
+    aww: f64,
+    /// r ω³, a ω³, r ω⁴, a ω⁴.
+    rw3: f64,
+    aw3: f64,
+    rw4: f64,
+    aw4: f64,
+}
+
+impl Products {
+    fn new(radius: f64, z_amplitude: f64, period: f64) -> Self {
+        let w = 2.0 * std::f64::consts::PI / period;
+        let (r, a) = (radius, z_amplitude);
+        let (w3, w4) = (w * w * w, w * w * w * w);
+        Self {
+            w,
+            nrw: -r * w,
+            rw: r * w,
+            aw: a * w,
+            nrww: -r * w * w,
+            aww: a * w * w,
+            rw3: r * w3,
+            aw3: a * w3,
+            rw4: r * w4,
+            aw4: a * w4,
+        }
+    }
 }
 
 impl Circle {
@@ -38,6 +79,7 @@ impl Circle {
             z_amplitude: 2.0,
             period: 40.0,
             yaw: 0.0,
+            k: Products::new(0.5, 2.0, 40.0),
         }
     }
 
@@ -63,6 +105,7 @@ impl Circle {
             z_amplitude: check::finite("z_amplitude", z_amplitude)?,
             period: check::positive("period", period)?,
             yaw: check::finite("yaw", yaw)?,
+            k: Products::new(radius, z_amplitude, period),
         })
     }
 
@@ -99,20 +142,19 @@ impl Circle {
 
 impl Path for Circle {
     fn sample(&self, t: f64) -> Reference {
-        let w = 2.0 * std::f64::consts::PI / self.period;
-        let (s, c) = (w * t).sin_cos();
+        let k = &self.k;
+        let (s, c) = (k.w * t).sin_cos();
         let (r, a) = (self.radius, self.z_amplitude);
-        let (w3, w4) = (w * w * w, w * w * w * w);
         Reference {
             position: Vector3::new(
                 self.center[0] + r * c,
                 self.center[1] + r * s,
                 self.z_mean - a * c,
             ),
-            velocity: Vector3::new(-r * w * s, r * w * c, a * w * s),
-            acceleration: Vector3::new(-r * w * w * c, -r * w * w * s, a * w * w * c),
-            jerk: Vector3::new(r * w3 * s, -r * w3 * c, -a * w3 * s),
-            snap: Vector3::new(r * w4 * c, r * w4 * s, -a * w4 * c),
+            velocity: Vector3::new(k.nrw * s, k.rw * c, k.aw * s),
+            acceleration: Vector3::new(k.nrww * c, k.nrww * s, k.aww * c),
+            jerk: Vector3::new(k.rw3 * s, -k.rw3 * c, -k.aw3 * s),
+            snap: Vector3::new(k.rw4 * c, k.rw4 * s, -k.aw4 * c),
             yaw: self.yaw,
             yaw_rate: 0.0,
             yaw_acceleration: 0.0,

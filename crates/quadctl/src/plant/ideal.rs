@@ -104,12 +104,10 @@ impl Plant for IdealPlant {
         let after = self
             .body
             .step(&before, &self.held, &environment.disturbance, h);
-        self.state = TrueState {
-            body: after,
-            acceleration: mean_rate(&before.velocity, &after.velocity, h),
-            angular_acceleration: mean_rate(&before.body_rate, &after.body_rate, h),
-            rotor_speeds: None,
-        };
+        // Field by field (no temporary of the whole state to copy).
+        self.state.acceleration = mean_rate(&before.velocity, &after.velocity, h);
+        self.state.angular_acceleration = mean_rate(&before.body_rate, &after.body_rate, h);
+        self.state.body = after;
     }
 
     fn row(&self) -> PlantRow {

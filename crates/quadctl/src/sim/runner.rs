@@ -239,7 +239,7 @@ impl Simulation {
             self.plant.step(&environment, h);
             let t_next = timing.time(k + 1);
             reference = self.path.sample(t_next);
-            exact = Measurement::exact(t_next, self.plant.state(), held.feedback);
+            exact.refresh_exact(t_next, self.plant.state(), held.feedback);
             if let Some((reason, detail)) = self.check(self.plant.state(), &exact, &reference) {
                 held.record = self.controller.record_between();
                 sink.push(&self.row(k + 1, t_next, &exact, &reference, &held, false));

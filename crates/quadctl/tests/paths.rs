@@ -60,8 +60,9 @@ fn stretches() -> Pieces {
     Pieces::new(Vector3::new(0.5, 0.0, 1.0), 0.0, &p, H).unwrap()
 }
 
-/// Checks velocity and acceleration against central differences of position and velocity at
-/// times where the path is smooth.
+/// Checks each flat output's derivative against the central difference of the one below it
+/// (velocity, acceleration, jerk, snap; yaw rate and yaw acceleration) at times where the path
+/// is smooth.
 fn check_derivatives(path: &dyn Path, times: &[f64]) {
     let d = 1e-5;
     for &t in times {
@@ -81,6 +82,21 @@ fn check_derivatives(path: &dyn Path, times: &[f64]) {
             s.acceleration,
             a_fd
         );
+        let j_fd = (a.acceleration - b.acceleration) / (2.0 * d);
+        let s_fd = (a.jerk - b.jerk) / (2.0 * d);
+        for (name, got, want) in [("jerk", s.jerk, j_fd), ("snap", s.snap, s_fd)] {
+            assert!(
+                (got - want).amax() < 1e-7 * (1.0 + want.amax()),
+                "t = {t}: {name} {got} vs {want}"
+            );
+        }
+        let yaw_rate_fd = (a.yaw - b.yaw) / (2.0 * d);
+        let yaw_acceleration_fd = (a.yaw_rate - b.yaw_rate) / (2.0 * d);
+        assert!((s.yaw_rate - yaw_rate_fd).abs() < 1e-8, "t = {t}: yaw rate");
+        assert!(
+            (s.yaw_acceleration - yaw_acceleration_fd).abs() < 1e-8,
+            "t = {t}: yaw acceleration"
+        );
     }
 }
 
@@ -89,6 +105,11 @@ fn circle_derivatives_match_finite_differences_and_the_paper() {
     let c = Circle::paper();
     let times: Vec<f64> = (0..40).map(|i| 0.37 + i as f64).collect();
     check_derivatives(&c, &times);
+    // The jerk and snap are not zero (the differences above would pass a path that left them
+    // out): at t = 0, snap = (r ω⁴, 0, −a ω⁴) with ω = π/20.
+    let w4 = (PI / 20.0).powi(4);
+    let snap = c.sample(0.0).snap;
+    assert!((snap - Vector3::new(0.5 * w4, 0.0, -2.0 * w4)).amax() < 1e-18);
     // Paper §6: x = ½cos(πt/20), y = ½sin(πt/20), z = 3 − 2cos(πt/20), ψ = 0.
     for t in [0.0, 7.3, 20.0, 33.1] {
         let s = c.sample(t);

@@ -52,6 +52,16 @@ pub fn steps(key: &str, t: f64, step: f64, step_name: &str) -> Result<u64, Confi
     }
 }
 
+/// The fraction `count / total` of steps, or 0 when there are none (the saturation fractions
+/// of docs/metrics.md and docs/vehicle.md §7).
+pub fn share(count: u64, total: u64) -> f64 {
+    if total > 0 {
+        count as f64 / total as f64
+    } else {
+        0.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

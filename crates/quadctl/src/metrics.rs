@@ -394,13 +394,7 @@ impl MetricsAccumulator {
             }
         };
         let steps = if self.cut { self.rows } else { self.rows - 1 };
-        let share = |count: u64| {
-            if steps > 0 {
-                count as f64 / steps as f64
-            } else {
-                0.0
-            }
-        };
+        let share = |count: u64| crate::grid::share(count, steps);
         if steps > 0 {
             m.actuator_saturation_fraction =
                 share(integrated(self.saturated_rows, last.actuator_saturated));

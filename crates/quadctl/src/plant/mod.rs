@@ -115,12 +115,3 @@ pub trait Plant: Send + std::fmt::Debug {
 pub(crate) fn mean_rate(before: &Vector3<f64>, after: &Vector3<f64>, h: f64) -> Vector3<f64> {
     (after - before) / h
 }
-
-/// `steps` counted with a flag over `total`, or 0 before any step.
-pub(crate) fn share(count: u64, total: u64) -> f64 {
-    if total > 0 {
-        count as f64 / total as f64
-    } else {
-        0.0
-    }
-}

@@ -2,7 +2,8 @@
 //! ([`crate::model::rotors::RotorPlant`]), fed by the allocation (S27) when it is commanded a
 //! wrench, or directly by rotor-speed commands.
 
-use super::{mean_rate, share, Environment, Plant, PlantColumns, PlantDiagnostics, PlantRow};
+use super::{mean_rate, Environment, Plant, PlantColumns, PlantDiagnostics, PlantRow};
+use crate::grid::share;
 use crate::model::allocation::{AllocationMode, Allocator};
 use crate::model::rotors::{RotorPlant, RotorState};
 use crate::model::PlantState;

@@ -256,3 +256,88 @@ impl Plant for RotorVehicle {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::presets::VehiclePreset;
+    use crate::model::PlantParams;
+
+    fn rotors(mode: AllocationMode) -> RotorVehicle {
+        let p = VehiclePreset::Paper;
+        let r = p.rotors();
+        let body = PlantParams::nominal(&p.vehicle()).unwrap();
+        RotorVehicle::new(
+            RotorPlant::new(body, &r, 1.0, true).unwrap(),
+            Allocator::from_rotors(&r, mode).unwrap(),
+            p.vehicle().hover_thrust(),
+        )
+    }
+
+    #[test]
+    fn it_starts_at_hover_speeds_and_achieves_a_feasible_wrench_unflagged() {
+        let mut plant = rotors(AllocationMode::Prioritized);
+        let v = VehiclePreset::Paper.vehicle();
+        let z = Vector3::zeros();
+        plant.reset(&PlantState::from_euler(z, z, z, z));
+        let omega = (v.hover_thrust() / 4.0 / 2.2222e-6f64).sqrt();
+        let speeds = plant.state().rotor_speeds.unwrap();
+        assert!((speeds - Vector4::repeat(omega)).amax() < 1e-9);
+        let torque = Vector3::new(0.01, 0.02, -0.01);
+        let f = plant.command(&Actuation::Wrench {
+            thrust: 7.0,
+            torque,
+        });
+        assert!((f.torque_body - torque).amax() < 1e-12 && (f.thrust - 7.0).abs() < 1e-12);
+        assert!(!f.any() && f.rotors.iter().all(|l| !l.hit()));
+        plant.step(&Environment::default(), 1e-3);
+        assert!(plant.state().is_finite());
+        assert_eq!(plant.diagnostics().rotor_saturation_fraction, Some(0.0));
+    }
+
+    #[test]
+    fn an_unreachable_yaw_request_is_flagged_with_its_side_and_counted() {
+        let mut plant = rotors(AllocationMode::Prioritized);
+        let f = plant.command(&Actuation::Wrench {
+            thrust: 7.0,
+            torque: Vector3::new(0.0, 0.0, 1.0),
+        });
+        // More yaw asked than the rotors give: the upper side of τz.
+        assert_eq!(
+            f.wrench,
+            [Limit::Free, Limit::Free, Limit::Free, Limit::Upper]
+        );
+        assert!(plant.row().saturated && plant.row().yaw_dropped);
+        plant.step(&Environment::default(), 1e-3);
+        plant.step(&Environment::default(), 1e-3);
+        let d = plant.diagnostics();
+        assert_eq!(d.rotor_saturation_fraction, Some(1.0));
+        assert_eq!(d.allocation_yaw_dropped_fraction, Some(1.0));
+        // A negative request beyond reach hits the lower side.
+        let f = plant.command(&Actuation::Wrench {
+            thrust: 7.0,
+            torque: Vector3::new(0.0, 0.0, -1.0),
+        });
+        assert_eq!(f.wrench[3], Limit::Lower);
+        // A reset zeroes the counts.
+        let z = Vector3::zeros();
+        plant.reset(&PlantState::from_euler(z, z, z, z));
+        assert_eq!(plant.diagnostics().rotor_saturation_fraction, Some(0.0));
+    }
+
+    #[test]
+    fn rotor_speed_commands_are_taken_and_their_limits_flagged() {
+        let mut plant = rotors(AllocationMode::Clip);
+        let max = plant.rotor_plant().rotors().speed_max;
+        let f = plant.command(&Actuation::RotorSpeeds(Vector4::new(
+            400.0, 400.0, 400.0, 1e6,
+        )));
+        assert_eq!(
+            f.rotors,
+            [Limit::Free, Limit::Free, Limit::Free, Limit::Upper]
+        );
+        assert!(f.thrust > 0.0);
+        plant.step(&Environment::default(), 1e-3);
+        assert!(plant.state().rotor_speeds.unwrap()[3] <= max);
+    }
+}

@@ -99,10 +99,7 @@ pub fn grid() -> Vec<GridRun> {
     for controller in [ControllerKind::MpcHinf, ControllerKind::Backstepping] {
         runs.push(GridRun {
             name: stretches_name(controller),
-            label: match controller {
-                ControllerKind::MpcHinf => "MPC + nonlinear H∞".into(),
-                ControllerKind::Backstepping => "integral backstepping".into(),
-            },
+            label: label(controller).into(),
             group: Group::Stretches,
             vehicle_scale: 1.0,
             integral_action: true,
@@ -135,6 +132,16 @@ pub struct Finished {
     pub metrics: Metrics,
     /// Its measured control times (wall clock, not reproducible).
     pub control_time: ControlTime,
+}
+
+/// How the report names a controller.
+pub fn label(controller: ControllerKind) -> &'static str {
+    match controller {
+        ControllerKind::MpcHinf => "MPC + nonlinear H∞",
+        ControllerKind::Backstepping => "integral backstepping",
+        ControllerKind::Se3 => "geometric SE(3)",
+        ControllerKind::Px4 => "PX4 cascade",
+    }
 }
 
 #[cfg(test)]
@@ -172,3 +179,4 @@ mod tests {
         assert_eq!(back, base);
     }
 }
+

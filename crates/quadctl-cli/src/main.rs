@@ -40,6 +40,10 @@ enum ControllerArg {
     MpcHinf,
     /// Integral backstepping.
     Backstepping,
+    /// Geometric SE(3), RotorPy's SE3Control (docs/se3.md).
+    Se3,
+    /// The PX4 multicopter cascade (docs/px4.md).
+    Px4,
 }
 
 #[derive(Subcommand)]
@@ -160,6 +164,8 @@ fn controller_set(c: Option<ControllerArg>) -> Option<String> {
         let name = match c {
             ControllerArg::MpcHinf => "mpc-hinf",
             ControllerArg::Backstepping => "backstepping",
+            ControllerArg::Se3 => "se3",
+            ControllerArg::Px4 => "px4",
         };
         format!("controller.kind={name}")
     })

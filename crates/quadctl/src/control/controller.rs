@@ -42,6 +42,127 @@ impl ControlRecord {
     }
 }
 
+/// The values of a controller's own trace columns ([`ControlColumns`]) on one row: the
+/// reference's flat outputs beyond position and velocity, the commanded wrench, and what the
+/// controller adds ([`Controller::fill_row`]); zero where a controller has no such columns.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ControlRow {
+    /// p̈_r [m/s²].
+    pub acceleration_ref: Vector3<f64>,
+    /// p_r⁽³⁾ [m/s³].
+    pub jerk_ref: Vector3<f64>,
+    /// p_r⁽⁴⁾ [m/s⁴].
+    pub snap_ref: Vector3<f64>,
+    /// ψ̇_r \[rad/s\].
+    pub yaw_rate_ref: f64,
+    /// ψ̈_r [rad/s²].
+    pub yaw_acceleration_ref: f64,
+    /// Commanded collective thrust U1 \[N\].
+    pub thrust_cmd: f64,
+    /// Commanded body torque τ \[N·m\].
+    pub torque_cmd: Vector3<f64>,
+    /// INDI's filtered angular acceleration ω̇_f [rad/s²] (S39).
+    pub alpha_filtered: Vector3<f64>,
+}
+
+/// A controller's own trace columns: their names and how a [`ControlRow`] fills them.
+#[derive(Clone, Copy)]
+pub struct ControlColumns {
+    /// Column names, in order.
+    pub names: &'static [&'static str],
+    /// Writes the values of `row` into `out` (`names.len()` entries).
+    pub fill: fn(&ControlRow, &mut [f64]),
+}
+
+impl std::fmt::Debug for ControlColumns {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ControlColumns")
+            .field("names", &self.names)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The flat outputs and the commanded body wrench (docs/simulation.md §3): what a run of the
+/// SE(3) or PX4 law needs to be replayed against another implementation.
+const FLAT_WRENCH_NAMES: [&str; 15] = [
+    "ax_ref_m_s2",
+    "ay_ref_m_s2",
+    "az_ref_m_s2",
+    "jx_ref_m_s3",
+    "jy_ref_m_s3",
+    "jz_ref_m_s3",
+    "sx_ref_m_s4",
+    "sy_ref_m_s4",
+    "sz_ref_m_s4",
+    "psi_dot_ref_rad_s",
+    "psi_ddot_ref_rad_s2",
+    "u1_cmd_n",
+    "tau_x_cmd_n_m",
+    "tau_y_cmd_n_m",
+    "tau_z_cmd_n_m",
+];
+
+/// [`FLAT_WRENCH_NAMES`], then INDI's ω̇_f.
+const FLAT_WRENCH_INDI_NAMES: [&str; 18] = [
+    "ax_ref_m_s2",
+    "ay_ref_m_s2",
+    "az_ref_m_s2",
+    "jx_ref_m_s3",
+    "jy_ref_m_s3",
+    "jz_ref_m_s3",
+    "sx_ref_m_s4",
+    "sy_ref_m_s4",
+    "sz_ref_m_s4",
+    "psi_dot_ref_rad_s",
+    "psi_ddot_ref_rad_s2",
+    "u1_cmd_n",
+    "tau_x_cmd_n_m",
+    "tau_y_cmd_n_m",
+    "tau_z_cmd_n_m",
+    "alpha_f_x_rad_s2",
+    "alpha_f_y_rad_s2",
+    "alpha_f_z_rad_s2",
+];
+
+fn fill_flat_wrench(r: &ControlRow, out: &mut [f64]) {
+    let v = [
+        r.acceleration_ref.x,
+        r.acceleration_ref.y,
+        r.acceleration_ref.z,
+        r.jerk_ref.x,
+        r.jerk_ref.y,
+        r.jerk_ref.z,
+        r.snap_ref.x,
+        r.snap_ref.y,
+        r.snap_ref.z,
+        r.yaw_rate_ref,
+        r.yaw_acceleration_ref,
+        r.thrust_cmd,
+        r.torque_cmd.x,
+        r.torque_cmd.y,
+        r.torque_cmd.z,
+        r.alpha_filtered.x,
+        r.alpha_filtered.y,
+        r.alpha_filtered.z,
+    ];
+    let n = out.len().min(v.len());
+    out[..n].copy_from_slice(&v[..n]);
+}
+
+impl ControlColumns {
+    /// The flat outputs to the snap, ψ̇_r, ψ̈_r and the commanded body wrench.
+    pub const FLAT_WRENCH: Self = Self {
+        names: &FLAT_WRENCH_NAMES,
+        fill: fill_flat_wrench,
+    };
+
+    /// [`ControlColumns::FLAT_WRENCH`] and INDI's filtered angular acceleration ω̇_f.
+    pub const FLAT_WRENCH_INDI: Self = Self {
+        names: &FLAT_WRENCH_INDI_NAMES,
+        fill: fill_flat_wrench,
+    };
+}
+
 /// A whole flight controller as the simulator drives it.
 ///
 /// The simulator calls [`Controller::update`] every [`Controller::period`] (a multiple of the
@@ -92,4 +213,15 @@ pub trait Controller: Send + std::fmt::Debug {
     fn diagnostics(&self) -> Diagnostics {
         Diagnostics::none()
     }
+
+    /// Its own trace columns after the plant's (none by default: the paper's laws keep the
+    /// columns every run has).
+    fn columns(&self) -> Option<ControlColumns> {
+        None
+    }
+
+    /// Writes its own values of the row (beyond the reference and the commanded wrench, which
+    /// the simulator fills) into `row`; called only for a controller with
+    /// [`Controller::columns`]. Nothing by default.
+    fn fill_row(&self, _row: &mut ControlRow) {}
 }

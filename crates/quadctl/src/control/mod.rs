@@ -77,18 +77,23 @@
 //! ```
 
 pub mod backstepping;
+pub mod butterworth;
 pub mod cascade;
 pub mod controller;
 pub mod esspc;
 pub mod filter;
+pub mod flatness;
 pub mod hinf;
+pub mod indi;
 pub mod integrator;
 pub mod inversion;
 pub mod limits;
+pub mod px4;
 pub mod reference;
+pub mod se3;
 
 pub use cascade::Cascade;
-pub use controller::{ControlRecord, Controller};
+pub use controller::{ControlColumns, ControlRecord, ControlRow, Controller};
 pub use esspc::{Esspc, EsspcTuning};
 pub use filter::{AttitudeFilter, AttitudeReference, FilterKind};
 pub use hinf::{HinfAttitude, HinfGains, HinfTuning};

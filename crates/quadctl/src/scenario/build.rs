@@ -56,7 +56,9 @@ pub(super) fn cascade(ctx: &Context<'_>) -> Result<Box<dyn Controller>, ConfigEr
                     .map_err(|e| e.at(attitude_key("controller.backstepping")))?,
             ),
         ),
-        ControlLaw::Registered(t) => return Err(registry::controllers().unknown(&t.kind)),
+        ControlLaw::Registered(_) | ControlLaw::Se3 { .. } | ControlLaw::Px4 { .. } => {
+            return Err(registry::controllers().unknown(c.name()))
+        }
     };
     let filter = AttitudeFilter::new(c.filter.kind(), h_att).map_err(|e| {
         e.at(|n| match n {

@@ -11,6 +11,7 @@
 //! disturbances (the built-in scenario files, `scenarios/*.toml`, list the paper's gusts
 //! explicitly).
 
+mod baselines;
 mod build;
 #[cfg(feature = "toml")]
 pub mod builtin;

@@ -302,6 +302,9 @@ pub struct ControllerRaw {
     esspc: Option<EsspcTuning>,
     hinf: Option<HinfConfig>,
     backstepping: Option<BacksteppingGains>,
+    se3: Option<crate::control::se3::Se3Settings>,
+    px4: Option<crate::control::px4::Px4Settings>,
+    period_s: Option<f64>,
     custom: Option<serde_json::Map<String, serde_json::Value>>,
 }
 
@@ -318,6 +321,9 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
             ("esspc", r.esspc.is_some()),
             ("hinf", r.hinf.is_some()),
             ("backstepping", r.backstepping.is_some()),
+            ("se3", r.se3.is_some()),
+            ("px4", r.px4.is_some()),
+            ("period_s", r.period_s.is_some()),
             ("custom", r.custom.is_some()),
         ];
         let word = r
@@ -352,6 +358,7 @@ impl TryFrom<ControllerRaw> for ControllerConfig {
             thrust_min_n: r.thrust_min_n.unwrap_or(d.thrust_min_n),
             thrust_max_n: r.thrust_max_n,
             anti_windup: r.anti_windup.unwrap_or(d.anti_windup),
+            period_s: r.period_s,
             filter: r.filter.unwrap_or_default(),
             law,
         })
@@ -398,6 +405,41 @@ impl ControllerConfig {
                 KindKeys::new("a controller", kind.name(), KEYS).only(present)?;
                 ControlLaw::Backstepping {
                     backstepping: r.backstepping.clone().unwrap_or_default(),
+                }
+            }
+            // The baselines: the keys every kind takes, `period_s` and their own table.
+            ControllerKind::Se3 => {
+                const KEYS: &[&str] = &[
+                    "kind",
+                    "integral_action",
+                    "tilt_max_rad",
+                    "thrust_min_n",
+                    "thrust_max_n",
+                    "anti_windup",
+                    "filter",
+                    "period_s",
+                    "se3",
+                ];
+                KindKeys::new("a controller", kind.name(), KEYS).only(present)?;
+                ControlLaw::Se3 {
+                    se3: r.se3.unwrap_or_default(),
+                }
+            }
+            ControllerKind::Px4 => {
+                const KEYS: &[&str] = &[
+                    "kind",
+                    "integral_action",
+                    "tilt_max_rad",
+                    "thrust_min_n",
+                    "thrust_max_n",
+                    "anti_windup",
+                    "filter",
+                    "period_s",
+                    "px4",
+                ];
+                KindKeys::new("a controller", kind.name(), KEYS).only(present)?;
+                ControlLaw::Px4 {
+                    px4: r.px4.unwrap_or_default(),
                 }
             }
         };

@@ -156,6 +156,8 @@ static CONTROLLERS: LazyLock<Registry<ControllerFactory>> = LazyLock::new(|| {
         vec![
             ("mpc-hinf", super::build::cascade as ControllerFactory),
             ("backstepping", super::build::cascade as ControllerFactory),
+            ("se3", super::baselines::baseline as ControllerFactory),
+            ("px4", super::baselines::baseline as ControllerFactory),
         ],
     )
 });

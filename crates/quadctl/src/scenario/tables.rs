@@ -144,10 +144,16 @@ pub enum ControllerKind {
     MpcHinf,
     /// Integral backstepping position and attitude (the paper's baseline).
     Backstepping,
+    /// The geometric SE(3) law, RotorPy's `SE3Control` (S33–S34, docs/se3.md).
+    Se3,
+    /// The PX4 multicopter cascade (S35–S38, docs/px4.md).
+    Px4,
 }
 crate::error::word_enum!(ControllerKind {
     MpcHinf = "mpc-hinf",
     Backstepping = "backstepping",
+    Se3 = "se3",
+    Px4 = "px4",
 });
 
 /// `controller.filter.kind`.
@@ -282,6 +288,16 @@ pub enum ControlLaw {
         /// `[controller.backstepping]`.
         backstepping: BacksteppingGains,
     },
+    /// The geometric SE(3) law.
+    Se3 {
+        /// `[controller.se3]`.
+        se3: crate::control::se3::Se3Settings,
+    },
+    /// The PX4 cascade.
+    Px4 {
+        /// `[controller.px4]`.
+        px4: crate::control::px4::Px4Settings,
+    },
     /// A kind registered by the user ([`crate::scenario::registry::register_controller`]),
     /// with its own keys in `[controller.custom]`.
     #[cfg_attr(feature = "serde", serde(untagged))]
@@ -305,6 +321,12 @@ impl ControlLaw {
             ControllerKind::Backstepping => ControlLaw::Backstepping {
                 backstepping: BacksteppingGains::default(),
             },
+            ControllerKind::Se3 => ControlLaw::Se3 {
+                se3: Default::default(),
+            },
+            ControllerKind::Px4 => ControlLaw::Px4 {
+                px4: Default::default(),
+            },
         }
     }
 
@@ -313,6 +335,8 @@ impl ControlLaw {
         match self {
             ControlLaw::MpcHinf { .. } => Some(ControllerKind::MpcHinf),
             ControlLaw::Backstepping { .. } => Some(ControllerKind::Backstepping),
+            ControlLaw::Se3 { .. } => Some(ControllerKind::Se3),
+            ControlLaw::Px4 { .. } => Some(ControllerKind::Px4),
             ControlLaw::Registered(_) => None,
         }
     }
@@ -355,6 +379,10 @@ pub struct ControllerConfig {
     pub thrust_max_n: Option<f64>,
     /// Freeze integrators whose channel is saturated (docs/control.md §2; the paper has none).
     pub anti_windup: bool,
+    /// The time between updates \[s\] of `se3` and `px4` (unset: h_att); a multiple of the
+    /// plant step.
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "Option::is_none"))]
+    pub period_s: Option<f64>,
     /// `[controller.filter]`.
     pub filter: FilterConfig,
     /// `kind` and the tables of that kind.
@@ -371,6 +399,7 @@ impl Default for ControllerConfig {
             thrust_min_n: l.thrust_min(),
             thrust_max_n: None,
             anti_windup: false,
+            period_s: None,
             filter: FilterConfig::default(),
             law: ControlLaw::default(),
         }
@@ -426,6 +455,22 @@ impl ControllerConfig {
         }
     }
 
+    /// `[controller.se3]`, for a `se3` controller.
+    pub fn se3(&self) -> Option<&crate::control::se3::Se3Settings> {
+        match &self.law {
+            ControlLaw::Se3 { se3 } => Some(se3),
+            _ => None,
+        }
+    }
+
+    /// `[controller.px4]`, for a `px4` controller.
+    pub fn px4(&self) -> Option<&crate::control::px4::Px4Settings> {
+        match &self.law {
+            ControlLaw::Px4 { px4 } => Some(px4),
+            _ => None,
+        }
+    }
+
     /// The integrators' options of both loops.
     pub fn integral(&self) -> IntegralAction {
         IntegralAction::new(self.integral_action, self.anti_windup)
@@ -441,8 +486,13 @@ impl ControllerConfig {
     pub fn tuned(&self, preset: &PresetTuning) -> Self {
         let mut c = self.clone();
         c.thrust_max_n = Some(self.thrust_max(preset));
-        if let ControlLaw::MpcHinf { hinf, .. } = &mut c.law {
-            hinf.wu = Some(hinf.tuning(preset).wu);
+        match &mut c.law {
+            ControlLaw::MpcHinf { hinf, .. } => hinf.wu = Some(hinf.tuning(preset).wu),
+            ControlLaw::Se3 { se3 } => {
+                se3.k_r.get_or_insert(preset.se3_attitude.0);
+                se3.k_omega.get_or_insert(preset.se3_attitude.1);
+            }
+            _ => {}
         }
         c
     }

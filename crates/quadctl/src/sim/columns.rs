@@ -9,6 +9,7 @@
 
 use super::runner::{RunOutput, Simulation};
 use super::trace::{Trace, TraceRow};
+use crate::control::ControlColumns;
 use crate::plant::PlantColumns;
 use std::fmt;
 
@@ -106,6 +107,8 @@ enum Fill {
     Row(fn(&TraceRow, &mut [f64])),
     /// From the row's plant part ([`PlantColumns`]).
     Plant(fn(&crate::plant::PlantRow, &mut [f64])),
+    /// From the row's controller part ([`ControlColumns`]).
+    Control(fn(&crate::control::ControlRow, &mut [f64])),
 }
 
 /// A group of trace columns: their names and how a row fills them.
@@ -132,6 +135,14 @@ impl ColumnGroup {
         }
     }
 
+    /// A controller's own columns, filled from the row's controller part.
+    pub const fn of_controller(columns: ControlColumns) -> Self {
+        Self {
+            names: columns.names,
+            fill: Fill::Control(columns.fill),
+        }
+    }
+
     /// The column names, in order.
     pub fn names(&self) -> &'static [&'static str] {
         self.names
@@ -143,6 +154,7 @@ impl ColumnGroup {
         match self.fill {
             Fill::Row(f) => f(row, out),
             Fill::Plant(f) => f(&row.rotors, out),
+            Fill::Control(f) => f(&row.control, out),
         }
     }
 }
@@ -254,12 +266,13 @@ impl RunOutput {
 
 impl Simulation {
     /// The columns its trace will have ([`RunOutput::trace_columns`] of its run), known before
-    /// it runs: [`BASE_COLUMNS`], then the plant's own ([`crate::plant::Plant::columns`]).
+    /// it runs: [`BASE_COLUMNS`], then the plant's own ([`crate::plant::Plant::columns`]),
+    /// then the controller's ([`crate::control::Controller::columns`]).
     pub fn trace_columns(&self) -> TraceColumns {
-        match self.plant.columns() {
-            None => TraceColumns::default(),
-            Some(c) => TraceColumns::new(&[BASE_COLUMNS, ColumnGroup::of_plant(c)]),
-        }
+        let mut groups = vec![BASE_COLUMNS];
+        groups.extend(self.plant.columns().map(ColumnGroup::of_plant));
+        groups.extend(self.controller.columns().map(ColumnGroup::of_controller));
+        TraceColumns::new(&groups)
     }
 }
 
@@ -291,6 +304,7 @@ mod tests {
             thrust_limited: false,
             tilt_limited: true,
             rotors: Default::default(),
+            control: Default::default(),
         }
     }
 

@@ -20,7 +20,7 @@ use super::sink::RowSink;
 use super::termination::{DivergenceReason, Termination, ValidityLimits};
 use super::timing::Timing;
 use super::trace::{Trace, TraceRow};
-use crate::control::{ControlRecord, Controller};
+use crate::control::{ControlRecord, ControlRow, Controller};
 use crate::error::ControlError;
 use crate::model::kinematics::wrap_angle;
 use crate::model::{Disturbances, PlantState};
@@ -126,6 +126,24 @@ struct Held {
     feedback: ActuatorFeedback,
     /// The wind held over the step [m/s, inertial].
     wind: Vector3<f64>,
+    /// The controller has columns of its own: rows carry [`Held::control`] and the reference's
+    /// flat outputs.
+    control_columns: bool,
+    /// The controller's part of the rows in force (commanded wrench, its own values).
+    control: ControlRow,
+}
+
+impl Held {
+    /// Takes the controller's values of its last update.
+    #[inline]
+    fn take_record(&mut self, controller: &dyn Controller) {
+        self.record = controller.record();
+        if self.control_columns {
+            self.control.thrust_cmd = self.record.thrust_cmd;
+            self.control.torque_cmd = self.record.torque_cmd;
+            controller.fill_row(&mut self.control);
+        }
+    }
 }
 
 impl Simulation {
@@ -167,6 +185,8 @@ impl Simulation {
             record: ControlRecord::at_rest(Vector3::zeros()),
             feedback: ActuatorFeedback::default(),
             wind: Vector3::zeros(),
+            control_columns: self.controller.columns().is_some(),
+            control: ControlRow::default(),
         };
         // The exact measurement of the current state, computed once per step (it also serves
         // the validity check of the step before).
@@ -179,7 +199,7 @@ impl Simulation {
             self.sensors.measure(0.0, self.plant.state(), &exact)
         };
         self.controller.reset(&sensed);
-        held.record = self.controller.record();
+        held.take_record(self.controller.as_ref());
         let mut reference = self.path.sample(0.0);
         let mut actuation = Actuation::nan();
         if let Some((reason, detail)) = self.check(self.plant.state(), &exact, &reference) {
@@ -203,7 +223,7 @@ impl Simulation {
                         failure = Some(e);
                     }
                 }
-                held.record = self.controller.record();
+                held.take_record(self.controller.as_ref());
                 if let Some(s) = start {
                     let us = s.elapsed().as_secs_f64() * 1e6;
                     if held.record.outer_update {
@@ -288,6 +308,14 @@ impl Simulation {
         let position_update = update && r.outer_update;
         let mut plant = self.plant.row();
         plant.wind = held.wind;
+        let mut control = held.control;
+        if held.control_columns {
+            control.acceleration_ref = reference.acceleration;
+            control.jerk_ref = reference.jerk;
+            control.snap_ref = reference.snap;
+            control.yaw_rate_ref = reference.yaw_rate;
+            control.yaw_acceleration_ref = reference.yaw_acceleration;
+        }
         TraceRow {
             step: k,
             t,
@@ -308,6 +336,7 @@ impl Simulation {
             thrust_limited: position_update && r.thrust_limited,
             tilt_limited: position_update && r.tilt_limited,
             rotors: plant,
+            control,
         }
     }
 

@@ -1,6 +1,7 @@
 //! The trace of a run (docs/simulation.md §3): row k holds the state measured at t_k, the
 //! path at t_k, and the commands in force over [t_k, t_k+1).
 
+use crate::control::ControlRow;
 use crate::plant::PlantRow;
 use nalgebra::Vector3;
 
@@ -45,6 +46,9 @@ pub struct TraceRow {
     pub tilt_limited: bool,
     /// The plant's part: rotor speeds, their commands and the wind (zero on the ideal plant).
     pub rotors: PlantRow,
+    /// The controller's part: the reference's flat outputs, the commanded wrench and what the
+    /// controller adds (filled only for a controller with its own columns, zero otherwise).
+    pub control: ControlRow,
 }
 
 impl TraceRow {
@@ -132,6 +136,7 @@ mod tests {
             thrust_limited: false,
             tilt_limited: false,
             rotors: PlantRow::default(),
+            control: ControlRow::default(),
         }
     }
 

@@ -24,6 +24,9 @@ pub struct PresetTuning {
     /// −1/(1.5² · 0.004) ≈ −111 rad/s, ωu = 1.5 √(0.004 / I_x), rounded — unless the motors
     /// are slower than that (Crazyflie).
     pub hinf_wu: f64,
+    /// `controller.se3.k_r` \[s⁻²\] and `k_omega` \[s⁻¹\]: RotorPy's attitude gains for the
+    /// vehicle (544, 46.64 from its Hummingbird file; 310, 57 from its Crazyflie file).
+    pub se3_attitude: (f64, f64),
 }
 
 /// The tuning of `preset`: the paper's for `paper`, scaled for the others.
@@ -35,12 +38,14 @@ pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
             thrust_max_n: 20.0,
             cross_inertia_kg_m2,
             hinf_wu: 1.5,
+            se3_attitude: (544.0, 46.64),
         },
         // 4 · 5.57e-6 · 1500² = 50.1 N; √(0.004 / 3.65e-3) · 1.5 = 1.57.
         VehiclePreset::Hummingbird => PresetTuning {
             thrust_max_n: 50.0,
             cross_inertia_kg_m2,
             hinf_wu: 1.6,
+            se3_attitude: (544.0, 46.64),
         },
         // 4 · 2.3e-8 · 2500² = 0.575 N. The pole rule would give ωu = 25, but the Crazyflie's
         // motors are slow (τ_m = 72 ms, a pole at −14 rad/s): the attitude loop must stay below
@@ -50,6 +55,7 @@ pub fn preset_tuning(preset: VehiclePreset) -> PresetTuning {
             thrust_max_n: 0.575,
             cross_inertia_kg_m2,
             hinf_wu: 100.0,
+            se3_attitude: (310.0, 57.0),
         },
     }
 }

@@ -1,0 +1,115 @@
+//! Incremental nonlinear dynamic inversion of the angular acceleration (S39–S40): the inner
+//! loop that `se3.inner = "indi"` and `px4.rate = "indi"` put in place of a PD or PID law.
+//!
+//! τ_cmd = τ_f + J (α_d − ω̇_f): the torque produced, filtered, plus the design inertia times
+//! the angular acceleration still missing. Gyro and produced torque go through the same
+//! second-order Butterworth (S39) so both are equally delayed; ω̇_f is the backward difference
+//! of the filtered gyro, (ω_f,k − ω_f,k−1)/h (as Paparazzi's `stabilization_indi_simple`).
+//! The torque produced is, where the measurement carries rotor speeds, the moment rows of the
+//! nominal rotor model applied to them (k_η A Ω², without aerodynamics, S25); elsewhere, the
+//! body torque the actuator feedback reports as applied (after the actuator's clamp).
+
+use super::butterworth::{Butterworth3, ButterworthCoefficients};
+use crate::error::{check, ParamError};
+use crate::signals::Measurement;
+use nalgebra::{Matrix3, Matrix3x4, Vector3};
+
+/// The INDI inner loop's state: its filters and what it knows of the vehicle.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Indi {
+    inertia: Matrix3<f64>,
+    rotor_moments: Option<Matrix3x4<f64>>,
+    tau_f: Vector3<f64>,
+    gyro: Butterworth3,
+    torque: Butterworth3,
+    h: f64,
+    last_rate: Option<Vector3<f64>>,
+    alpha_filtered: Vector3<f64>,
+}
+
+impl Indi {
+    /// The loop with cut-off `cutoff_hz` at step `h` \[s\], design inertia `inertia` [kg·m²]
+    /// and, for a vehicle whose rotor speeds are measured, the moment rows k_η·A[1..4, :] of the
+    /// nominal rotor model [N·m/(rad/s)²].
+    ///
+    /// # Errors
+    /// A cut-off not in (0, 1/(2h)), a step not > 0, an inertia or rotor model not finite.
+    pub fn new(
+        cutoff_hz: f64,
+        h: f64,
+        inertia: Matrix3<f64>,
+        rotor_moments: Option<Matrix3x4<f64>>,
+    ) -> Result<Self, ParamError> {
+        let c = ButterworthCoefficients::new(cutoff_hz, h)?;
+        check::finite_all("inertia", inertia.as_slice())?;
+        if let Some(m) = &rotor_moments {
+            check::finite_all("rotor_moments", m.as_slice())?;
+        }
+        Ok(Self {
+            inertia,
+            rotor_moments,
+            tau_f: Vector3::zeros(),
+            gyro: Butterworth3::new(c),
+            torque: Butterworth3::new(c),
+            h,
+            last_rate: None,
+            alpha_filtered: Vector3::zeros(),
+        })
+    }
+
+    /// Forgets the filters' history.
+    pub fn reset(&mut self) {
+        self.gyro.reset();
+        self.torque.reset();
+        self.last_rate = None;
+        self.alpha_filtered = Vector3::zeros();
+        self.tau_f = Vector3::zeros();
+    }
+
+    /// The torque produced now, as (S40) reads it from `m`: the rotor model on measured rotor
+    /// speeds, else the applied body torque of the feedback \[N·m\].
+    #[inline]
+    pub fn produced_torque(&self, m: &Measurement) -> Vector3<f64> {
+        match (&self.rotor_moments, &m.rotor_speeds) {
+            (Some(a), Some(w)) => a * w.component_mul(w),
+            _ => m.feedback.torque_body,
+        }
+    }
+
+    /// ω̇_f of the last update [rad/s²].
+    pub fn alpha_filtered(&self) -> Vector3<f64> {
+        self.alpha_filtered
+    }
+
+    /// The filtered body rate ω_f of the last update \[rad/s\].
+    pub fn rate_filtered(&self) -> Vector3<f64> {
+        self.gyro.output()
+    }
+
+    /// Filters the gyro and the torque produced (one sample each): τ_f, ω_f and ω̇_f.
+    #[inline]
+    pub fn observe(&mut self, m: &Measurement) {
+        let produced = self.produced_torque(m);
+        self.tau_f = self.torque.update(&produced);
+        let rate_f = self.gyro.update(&m.body_rate);
+        self.alpha_filtered = match self.last_rate {
+            Some(last) => (rate_f - last) / self.h,
+            None => Vector3::zeros(),
+        };
+        self.last_rate = Some(rate_f);
+    }
+
+    /// (S40): τ_cmd = τ_f + J (α_d − ω̇_f) for the angular acceleration `alpha_d` [rad/s²]
+    /// asked, with the filters as [`Indi::observe`] left them.
+    #[inline]
+    pub fn command(&self, alpha_d: &Vector3<f64>) -> Vector3<f64> {
+        self.tau_f + self.inertia * (alpha_d - self.alpha_filtered)
+    }
+
+    /// [`Indi::observe`] then [`Indi::command`].
+    #[inline]
+    pub fn torque(&mut self, alpha_d: &Vector3<f64>, m: &Measurement) -> Vector3<f64> {
+        self.observe(m);
+        self.command(alpha_d)
+    }
+}

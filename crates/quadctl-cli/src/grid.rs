@@ -179,4 +179,3 @@ mod tests {
         assert_eq!(back, base);
     }
 }
-

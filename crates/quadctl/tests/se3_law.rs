@@ -12,24 +12,24 @@ use quadctl::control::Controller;
 use quadctl::model::PlantState;
 use quadctl::path::Path;
 use quadctl::scenario::Scenario;
-use quadctl::signals::{ActuatorFeedback, Actuation, Measurement, Reference, TrueState};
+use quadctl::signals::{Actuation, ActuatorFeedback, Measurement, Reference, TrueState};
 use quadctl::sim::{RunOutput, Termination};
 
 fn measurement(state: &serde_json::Value) -> Measurement {
     let q = state["q"].as_array().unwrap();
-    let q = UnitQuaternion::from_quaternion(Quaternion::new(
-        f(&q[3]),
-        f(&q[0]),
-        f(&q[1]),
-        f(&q[2]),
-    ));
+    let q =
+        UnitQuaternion::from_quaternion(Quaternion::new(f(&q[3]), f(&q[0]), f(&q[1]), f(&q[2])));
     let body = PlantState {
         position: vec3(&state["x"]),
         velocity: vec3(&state["v"]),
         attitude: q,
         body_rate: vec3(&state["w"]),
     };
-    Measurement::exact(0.0, &TrueState::new(body, None), ActuatorFeedback::default())
+    Measurement::exact(
+        0.0,
+        &TrueState::new(body, None),
+        ActuatorFeedback::default(),
+    )
 }
 
 #[test]
@@ -44,8 +44,8 @@ fn the_law_is_rotorpys_to_round_off_on_every_state() {
     let cases = data["cases"].as_array().unwrap();
     assert!(cases.len() >= 6);
     for case in cases {
-        let mut c = Se3Control::new(Se3Gains::ROTORPY, Feedforward::None, vehicle, None, 0.001)
-            .unwrap();
+        let mut c =
+            Se3Control::new(Se3Gains::ROTORPY, Feedforward::None, vehicle, None, 0.001).unwrap();
         let m = measurement(&case["state"]);
         let flat = &case["flat"];
         let mut r = Reference::hold(vec3(&flat["x"]), f(&flat["yaw"]));
@@ -59,7 +59,10 @@ fn the_law_is_rotorpys_to_round_off_on_every_state() {
         let name = case["name"].as_str().unwrap();
         let u1 = f(&case["thrust_n"]);
         let tau = vec3(&case["moment_n_m"]);
-        assert!((thrust - u1).abs() < 1e-12 * u1.abs().max(1.0), "{name}: {thrust} vs {u1}");
+        assert!(
+            (thrust - u1).abs() < 1e-12 * u1.abs().max(1.0),
+            "{name}: {thrust} vs {u1}"
+        );
         assert!((torque - tau).norm() < 1e-12, "{name}: {torque} vs {tau}");
         // The logged set-point is R_des as Euler angles.
         let r_des = mat3(&case["r_des"]);
@@ -166,7 +169,8 @@ inner = "{inner}"
 
 /// The roll error φ − φ_d at the end of a run with a constant body-torque disturbance.
 fn steady_roll_error(inner: &str) -> f64 {
-    let gust = "[[disturbance]]\nchannel = \"torque_x\"\nkind = \"step\"\nvalue = 0.05\nstart_s = 1.0\n";
+    let gust =
+        "[[disturbance]]\nchannel = \"torque_x\"\nkind = \"step\"\nvalue = 0.05\nstart_s = 1.0\n";
     let out = hover(inner, gust, 8.0);
     let last = out.trace.rows.last().unwrap();
     last.attitude_error().x
@@ -177,7 +181,10 @@ fn indi_rejects_a_constant_torque_without_an_integrator() {
     // The PD law settles where k_R J e_R balances the disturbance: e ≈ 0.05/(544 · 0.004).
     let pd = steady_roll_error("pd");
     let expected = 0.05 / (544.0 * 0.004);
-    assert!((pd.abs() - expected).abs() < 0.15 * expected, "{pd} vs {expected}");
+    assert!(
+        (pd.abs() - expected).abs() < 0.15 * expected,
+        "{pd} vs {expected}"
+    );
     // INDI measures the torque it produces and the acceleration it gets: no offset.
     let indi = steady_roll_error("indi");
     assert!(indi.abs() < 0.01 * pd.abs(), "indi {indi}, pd {pd}");

@@ -190,7 +190,10 @@ mod tests {
         let mut f = Butterworth3::new(c);
         // A constant passes from the first sample (the state starts at it).
         for _ in 0..5 {
-            assert_eq!(f.update(&Vector3::new(2.0, -1.0, 0.5)), Vector3::new(2.0, -1.0, 0.5));
+            assert_eq!(
+                f.update(&Vector3::new(2.0, -1.0, 0.5)),
+                Vector3::new(2.0, -1.0, 0.5)
+            );
         }
         // A sine at f_c comes out with amplitude 1/√2 (the bilinear map is pre-warped there).
         f.reset();

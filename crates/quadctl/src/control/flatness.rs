@@ -46,8 +46,7 @@ pub fn flat_attitude(r: &Reference, g: f64) -> Option<FlatAttitude> {
     let wz = (psi_dot * x_c.dot(&x_b) + wy * y_c.dot(&z_b)) / n;
     let ax = -(y_b.dot(sn) + 2.0 * c_dot * wx - c * wy * wz) / c;
     let ay = (x_b.dot(sn) - 2.0 * c_dot * wy - c * wx * wz) / c;
-    let az = (psi_ddot * x_c.dot(&x_b)
-        + 2.0 * psi_dot * (wz * x_c.dot(&y_b) - wy * x_c.dot(&z_b))
+    let az = (psi_ddot * x_c.dot(&x_b) + 2.0 * psi_dot * (wz * x_c.dot(&y_b) - wy * x_c.dot(&z_b))
         - wx * wy * y_c.dot(&y_b)
         - wx * wz * y_c.dot(&z_b)
         + ay * y_c.dot(&z_b))
@@ -108,7 +107,11 @@ mod tests {
             // Ṙ = R ω̂: ω = vee(Rᵀ Ṙ) by central differences.
             let r_dot = (at(t + dt).rotation - at(t - dt).rotation) / (2.0 * dt);
             let w = vee(&(r.transpose() * r_dot));
-            assert!((w - f.body_rate).norm() < 1e-7, "t {t}: {w} vs {}", f.body_rate);
+            assert!(
+                (w - f.body_rate).norm() < 1e-7,
+                "t {t}: {w} vs {}",
+                f.body_rate
+            );
             let w_dot = (at(t + dt).body_rate - at(t - dt).body_rate) / (2.0 * dt);
             assert!(
                 (w_dot - f.body_acceleration).norm() < 1e-6,
@@ -125,7 +128,9 @@ mod tests {
     fn hover_has_no_rates_and_free_fall_is_undefined() {
         let f = flat_attitude(&Reference::hold(Vector3::new(1.0, 2.0, 3.0), 0.4), 9.81).unwrap();
         assert_eq!(f.body_rate, Vector3::zeros());
-        assert!((f.rotation.column(0) - Vector3::new(0.4f64.cos(), 0.4f64.sin(), 0.0)).norm() < 1e-15);
+        assert!(
+            (f.rotation.column(0) - Vector3::new(0.4f64.cos(), 0.4f64.sin(), 0.0)).norm() < 1e-15
+        );
         let mut r = Reference::hold(Vector3::zeros(), 0.0);
         r.acceleration = Vector3::new(0.0, 0.0, -9.81);
         assert!(flat_attitude(&r, 9.81).is_none());

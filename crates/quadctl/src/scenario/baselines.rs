@@ -62,13 +62,8 @@ pub(super) fn baseline(ctx: &Context<'_>) -> Result<Box<dyn Controller>, ConfigE
                     }
                 })
             };
-            let gains = Px4Gains::new(
-                px4,
-                c.thrust_min_n,
-                c.thrust_max(&tuning),
-                authority.into(),
-            )
-            .map_err(key)?;
+            let gains = Px4Gains::new(px4, c.thrust_min_n, c.thrust_max(&tuning), authority.into())
+                .map_err(key)?;
             let inner = match px4.rate {
                 RateLaw::Pid => None,
                 RateLaw::Indi => Some(indi(px4.indi.cutoff_hz, "px4")?),

@@ -90,7 +90,12 @@ mod tests {
         let w = rate_setpoint(&gains(), &q, &q_d, 0.0);
         assert!((w.z - 2.8 * 0.02).abs() < 1e-5, "{w}");
         // Large errors hit the rate limit; the yaw-rate feed-forward adds in body axes.
-        let w = rate_setpoint(&gains(), &q, &UnitQuaternion::from_euler_angles(1.2, 0.0, 0.0), 0.0);
+        let w = rate_setpoint(
+            &gains(),
+            &q,
+            &UnitQuaternion::from_euler_angles(1.2, 0.0, 0.0),
+            0.0,
+        );
         assert_eq!(w.x, 3.84);
         let w = rate_setpoint(&gains(), &q, &q, 0.5);
         assert!((w.z - 0.5).abs() < 1e-12);

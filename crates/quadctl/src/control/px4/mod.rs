@@ -101,11 +101,12 @@ impl Px4Control {
         let position = Px4Position::new(gains, mass, gravity, gains.position_period)?;
         let inner = match (gains.rate_law, indi) {
             (RateLaw::Pid, _) => Inner::Pid(
-                Px4Rate::new(gains.rate_gains(), gains.rate_d_cutoff_hz, period)
-                    .map_err(|mut e| {
+                Px4Rate::new(gains.rate_gains(), gains.rate_d_cutoff_hz, period).map_err(
+                    |mut e| {
                         e.name = "rate_d_cutoff_hz".into();
                         e
-                    })?,
+                    },
+                )?,
             ),
             (RateLaw::Indi, Some(indi)) => Inner::Indi(Box::new(indi), gains.indi_rate_gain),
             (RateLaw::Indi, None) => {
@@ -194,8 +195,17 @@ impl Controller for Px4Control {
                 sp
             }
         };
-        let rate_sp = rate_setpoint(&self.gains.attitude_gains(), &m.attitude, &sp.attitude, r.yaw_rate);
-        let torque_limits: [Limit; 3] = [m.feedback.wrench[1], m.feedback.wrench[2], m.feedback.wrench[3]];
+        let rate_sp = rate_setpoint(
+            &self.gains.attitude_gains(),
+            &m.attitude,
+            &sp.attitude,
+            r.yaw_rate,
+        );
+        let torque_limits: [Limit; 3] = [
+            m.feedback.wrench[1],
+            m.feedback.wrench[2],
+            m.feedback.wrench[3],
+        ];
         let torque = match &mut self.inner {
             Inner::Pid(rate) => rate.update(&rate_sp, &m.body_rate, torque_limits),
             Inner::Indi(indi, k_rate) => {

@@ -79,11 +79,7 @@ impl Px4Position {
         let g = &self.gains;
         // (S35) position P, the position part first in the horizontal speed limit.
         let v_pos = -g.pos_p.component_mul(&(m.position - r.position));
-        let xy = constrain_xy(
-            v_pos.xy(),
-            r.velocity.xy(),
-            g.vel_max_xy,
-        );
+        let xy = constrain_xy(v_pos.xy(), r.velocity.xy(), g.vel_max_xy);
         let vz = (v_pos.z + r.velocity.z).clamp(-g.vel_max_down, g.vel_max_up);
         let v_sp = Vector3::new(xy.x, xy.y, vz);
         let mut e_v = v_sp - m.velocity;
@@ -154,12 +150,17 @@ impl Px4Position {
             f.y *= s;
             thrust_limited = true;
         }
-        let mut thrust = f.norm();
+        // ‖F‖ ≤ T_max by construction; the min removes the round-off of the cut.
+        let mut thrust = f.norm().min(t_max);
         if thrust < g.thrust_min {
             thrust = g.thrust_min;
             thrust_limited = true;
         }
-        let b3_sp = if f.norm() > 0.0 { f / f.norm() } else { Vector3::z() };
+        let b3_sp = if f.norm() > 0.0 {
+            f / f.norm()
+        } else {
+            Vector3::z()
+        };
         let sp = PositionSetpoint {
             velocity: Vector3::zeros(),
             acceleration: a_sp,
@@ -238,7 +239,10 @@ mod tests {
     #[test]
     fn constrain_xy_keeps_the_position_part_first() {
         let v = constrain_xy(Vector2::new(3.0, 0.0), Vector2::new(0.0, 10.0), 5.0);
-        assert!((v.norm() - 5.0).abs() < 1e-12 && (v.x - 3.0).abs() < 1e-12, "{v}");
+        assert!(
+            (v.norm() - 5.0).abs() < 1e-12 && (v.x - 3.0).abs() < 1e-12,
+            "{v}"
+        );
         let v = constrain_xy(Vector2::new(8.0, 0.0), Vector2::new(0.0, 1.0), 5.0);
         assert_eq!(v, Vector2::new(5.0, 0.0));
         let v = constrain_xy(Vector2::new(1.0, 0.0), Vector2::new(1.0, 0.0), 5.0);

@@ -406,3 +406,65 @@ high = 1.1
         );
     }
 }
+
+/// Every controller, INDI variants included (a controller given as a table of keys), flies a
+/// campaign on the rotor plant: every draw completes and `runs.csv` names each controller.
+#[test]
+fn a_campaign_flies_every_controller() {
+    let tmp = temp_dir("campaign-all");
+    let file = write_campaign(
+        &tmp,
+        r#"
+[campaign]
+name = "all"
+base = "circle-rotors"
+runs = 2
+seed = 3
+controllers = [
+    "mpc-hinf",
+    "backstepping",
+    "se3",
+    "px4",
+    { name = "se3-indi", set = { "controller.kind" = "se3", "controller.se3.inner" = "indi" } },
+    { name = "px4-indi", set = { "controller.kind" = "px4", "controller.px4.rate" = "indi" } },
+]
+set = { "duration_s" = 3.0 }
+
+[[vary]]
+key = "plant.mass_scale"
+dist = "uniform"
+low = 0.8
+high = 1.2
+"#,
+    );
+    let out = tmp.join("out");
+    run_ok(&[
+        "campaign",
+        &file,
+        "--out",
+        out.to_str().unwrap(),
+        "--jobs",
+        "2",
+    ]);
+    let csv = String::from_utf8(runs(&out)).unwrap();
+    for name in [
+        "mpc-hinf",
+        "backstepping",
+        "se3",
+        "px4",
+        "se3-indi",
+        "px4-indi",
+    ] {
+        assert_eq!(
+            csv.lines()
+                .filter(|l| l.contains(&format!(",{name},")))
+                .count(),
+            2,
+            "{name} in:\n{csv}"
+        );
+    }
+    assert!(
+        !csv.contains("diverged") && !csv.contains("controller_error"),
+        "{csv}"
+    );
+}

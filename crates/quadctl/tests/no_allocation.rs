@@ -174,6 +174,50 @@ fn the_simulation_loop_allocates_independently_of_its_length() {
 }
 
 #[test]
+fn the_baselines_allocate_nothing_per_step() {
+    use quadctl::control::px4::RateLaw;
+    use quadctl::control::se3::{Feedforward, Se3Inner};
+    use quadctl::scenario::ControlLaw;
+    // SE(3) (both feed-forwards, PD and INDI) and PX4 (PID and INDI) on the rotor plant.
+    let variants: [(&str, fn(&mut ControlLaw)); 5] = [
+        ("se3", |_| {}),
+        ("se3", |l| {
+            if let ControlLaw::Se3 { se3 } = l {
+                se3.feedforward = Feedforward::Flatness;
+                se3.inner = Se3Inner::Indi;
+            }
+        }),
+        ("se3", |l| {
+            if let ControlLaw::Se3 { se3 } = l {
+                se3.inner = Se3Inner::Indi;
+            }
+        }),
+        ("px4", |_| {}),
+        ("px4", |l| {
+            if let ControlLaw::Px4 { px4 } = l {
+                px4.rate = RateLaw::Indi;
+            }
+        }),
+    ];
+    for (kind, tweak) in variants {
+        let run = |duration: f64| {
+            let mut s = common::builtin("circle-rotors");
+            s.duration_s = duration;
+            s.controller.set_kind_word(kind);
+            tweak(&mut s.controller.law);
+            let mut sim = s.build().unwrap();
+            allocations(|| sim.run()).0
+        };
+        let (short, long) = (run(1.0), run(4.0));
+        assert_eq!(
+            short, long,
+            "{kind}: allocations grew with the run: {short} vs {long}"
+        );
+        assert!((1..=4).contains(&short), "{kind}: {short}");
+    }
+}
+
+#[test]
 fn rotor_plant_allocation_and_wind_steps_allocate_nothing() {
     use quadctl::model::allocation::{AllocationMode, Allocator};
     use quadctl::model::presets::VehiclePreset;

@@ -222,6 +222,10 @@ impl Results<'_> {
             r.push(&mut d);
         }
 
+        if let Some(b) = self.baselines {
+            b.push(&mut d);
+        }
+
         if let Some(c) = self.constraints {
             c.push(&mut d);
         }

@@ -8,6 +8,7 @@
 //! (`summary.json`) and [`format`] (how numbers are written). The report reads the results of
 //! [`crate::grid`] and imports nothing of `paper` or `run`.
 
+pub mod baselines;
 pub mod campaign;
 pub mod claims;
 pub mod constraints;
@@ -34,6 +35,8 @@ pub struct Results<'a> {
     pub constraints: Option<&'a constraints::Section>,
     /// The section on the rotor-level vehicle, if it was run.
     pub rotors: Option<&'a rotors::RotorSection>,
+    /// The section "Beyond the paper: the controllers people fly", if it was run.
+    pub baselines: Option<&'a baselines::BaselineSection>,
     /// The section "Beyond the paper: N draws" ([`campaign::section`]; empty to leave it out).
     pub monte_carlo: Vec<doc::Block>,
 }

@@ -111,3 +111,30 @@ def test_trace_frame_is_a_dataframe_of_the_trace():
     assert isinstance(frame, pandas.DataFrame)
     assert list(frame.columns) == quadctl.TRACE_COLUMNS
     np.testing.assert_array_equal(frame["z_m"].to_numpy(), run.trace["z_m"])
+
+
+@pytest.mark.parametrize(
+    "controller,values",
+    [
+        ("se3", {}),
+        ("se3", {"controller.se3.inner": "indi", "controller.se3.feedforward": "flatness"}),
+        ("px4", {}),
+        ("px4", {"controller.px4.rate": "indi"}),
+    ],
+)
+def test_the_baselines_run_from_python_as_from_the_cli(quadctl_bin, tmp_path, controller, values):
+    values = {"duration_s": 3.0, **values}
+    cli_metrics, _, header, rows = cli_run(quadctl_bin, "circle-rotors", controller, values, tmp_path)
+    sc = quadctl.Scenario.load("circle-rotors").with_values(values)
+    run = quadctl.run(sc, controller=controller)
+    assert run.termination == {"kind": "completed"}
+    assert run.metrics["controller"] == controller
+    assert run.metrics == cli_metrics
+    # The controller's own columns follow the plant's: flat outputs, wrench (and INDI's ω̇_f).
+    assert list(run.trace) == header
+    assert header[: len(quadctl.TRACE_COLUMNS)] == quadctl.TRACE_COLUMNS
+    assert "az_ref_m_s2" in header and "tau_z_cmd_n_m" in header
+    assert ("alpha_f_x_rad_s2" in header) == ("indi" in values.values())
+    columns = np.array([[float(v) for v in row] for row in rows]).T
+    for name_, column in zip(header, columns):
+        np.testing.assert_array_equal(run.trace[name_], column, err_msg=name_)

@@ -269,10 +269,12 @@ impl Simulation {
     /// it runs: [`BASE_COLUMNS`], then the plant's own ([`crate::plant::Plant::columns`]),
     /// then the controller's ([`crate::control::Controller::columns`]).
     pub fn trace_columns(&self) -> TraceColumns {
-        let mut groups = vec![BASE_COLUMNS];
+        // One allocation, as for the base columns alone.
+        let mut groups = Vec::with_capacity(3);
+        groups.push(BASE_COLUMNS);
         groups.extend(self.plant.columns().map(ColumnGroup::of_plant));
         groups.extend(self.controller.columns().map(ColumnGroup::of_controller));
-        TraceColumns::new(&groups)
+        TraceColumns { groups }
     }
 }
 

@@ -228,3 +228,200 @@ fn bad_pieces_are_rejected_with_their_keys() {
     );
     assert_eq!(Pieces::new(start, 0.0, &[], H).unwrap_err().name, "piece");
 }
+
+// ---- The agile paths (S41) and the start ramp (S42) ----
+
+use quadctl::path::{Ellipse, Lemniscate, Placement, Plane, Ramp, YawMode};
+
+/// The mild ellipse of the closed-loop test: v_max 2 m/s, a_max 1 m/s², n = 2, at (0, 0, 3).
+fn ellipse(yaw: YawMode) -> Ellipse {
+    let p = Placement {
+        yaw,
+        ..Placement::at([0.0, 0.0, 3.0])
+    };
+    Ellipse::from_limits(&p, 2.0, 1.0, 2.0).unwrap()
+}
+
+fn lemniscate(yaw: YawMode) -> Lemniscate {
+    let p = Placement {
+        yaw,
+        yaw_rad: 0.3,
+        ..Placement::at([1.0, -2.0, 2.0])
+    };
+    Lemniscate::from_limits(&p, 3.0, 2.0).unwrap()
+}
+
+/// Every kind of path, with and without a yaw along the tangent where it has one, each
+/// unramped and ramped over `ramp` seconds.
+fn every_path() -> Vec<(String, Box<dyn Path>)> {
+    let vertical = Placement {
+        plane: Plane::Xz,
+        yaw_rad: -1.0,
+        ..Placement::at([0.5, 0.5, 4.0])
+    };
+    let plain: Vec<(&str, fn() -> Box<dyn Path>)> = vec![
+        ("circle", || Box::new(Circle::paper())),
+        ("pieces", || Box::new(stretches())),
+        ("ellipse constant", || Box::new(ellipse(YawMode::Constant))),
+        ("ellipse velocity", || Box::new(ellipse(YawMode::Velocity))),
+        ("lemniscate constant", || {
+            Box::new(lemniscate(YawMode::Constant))
+        }),
+        ("lemniscate velocity", || {
+            Box::new(lemniscate(YawMode::Velocity))
+        }),
+    ];
+    let mut all: Vec<(String, Box<dyn Path>)> = Vec::new();
+    for (name, make) in plain {
+        all.push((name.into(), make()));
+        all.push((
+            format!("{name}, ramp 2 s"),
+            Box::new(Ramp::new(make(), 2.0).unwrap()),
+        ));
+    }
+    let e = Ellipse::new(&vertical, 1.5, 0.5, 7.0).unwrap();
+    all.push(("ellipse xz".into(), Box::new(e)));
+    all.push((
+        "ellipse xz, ramp 2.7 s".into(),
+        Box::new(Ramp::new(Box::new(e), 2.7).unwrap()),
+    ));
+    let l = Lemniscate::new(&vertical, 2.0, 9.0).unwrap();
+    all.push((
+        "lemniscate xz, ramp 0.5 s".into(),
+        Box::new(Ramp::new(Box::new(l), 0.5).unwrap()),
+    ));
+    all
+}
+
+#[test]
+fn every_path_gives_its_flat_outputs_to_the_snap() {
+    // Inside the ramps (0 < t < R), after them, and the stretches' pieces shifted by the
+    // ramp's R/2 = 1 s; away from t = R and from the pieces' joins, where a derivative above
+    // the snap (or, for the pieces, the path itself) jumps.
+    let times = [
+        0.05,
+        0.31,
+        0.77,
+        1.2,
+        1.64,
+        1.93,
+        2.0 + 0.41,
+        3.0,
+        6.6,
+        10.9,
+        14.0,
+        23.4,
+        28.0,
+        32.5,
+        42.2,
+        46.0,
+        48.0,
+        56.0,
+    ];
+    for (name, path) in every_path() {
+        eprintln!("{name}");
+        check_derivatives(path.as_ref(), &times);
+    }
+}
+
+#[test]
+fn a_ramp_starts_at_rest_and_then_is_the_path_late_by_half_the_ramp() {
+    for (name, path) in every_path() {
+        let Some((_, plain)) = every_path().into_iter().find(|(n, _)| {
+            name.ends_with(", ramp 2 s") && n == name.trim_end_matches(", ramp 2 s")
+        }) else {
+            continue;
+        };
+        let start = path.sample(0.0);
+        let zero = Vector3::zeros();
+        assert_eq!(start.position, plain.sample(0.0).position, "{name}");
+        assert_eq!(start.yaw, plain.sample(0.0).yaw, "{name}");
+        assert_eq!(
+            [start.velocity, start.acceleration, start.jerk, start.snap],
+            [zero; 4],
+            "{name}"
+        );
+        assert_eq!(
+            (start.yaw_rate, start.yaw_acceleration),
+            (0.0, 0.0),
+            "{name}"
+        );
+        // From t = R on, exactly the path at t − R/2.
+        for t in [2.0, 2.5, 9.0, 17.3, 58.0] {
+            assert_eq!(path.sample(t), plain.sample(t - 1.0), "{name} t = {t}");
+        }
+        // Jerk and snap continuous across t = R (the smoothstep's s', s'', s''' vanish there).
+        let (before, after) = (path.sample(2.0 - 1e-9), path.sample(2.0 + 1e-9));
+        assert!((before.jerk - after.jerk).amax() < 1e-7, "{name}");
+        assert!((before.snap - after.snap).amax() < 1e-7, "{name}");
+    }
+}
+
+/// Largest |v| and |a| over one period sampled at `n` points.
+fn peaks(path: &dyn Path, period: f64, n: u32) -> (f64, f64) {
+    (0..n).fold((0.0_f64, 0.0_f64), |(v, a), i| {
+        let s = path.sample(period * f64::from(i) / f64::from(n));
+        (v.max(s.velocity.norm()), a.max(s.acceleration.norm()))
+    })
+}
+
+#[test]
+fn the_limits_are_the_peaks_of_speed_and_acceleration() {
+    for (v_max, a_max, n) in [(2.0, 1.0, 2.0), (5.0, 8.0, 1.0), (1.3, 0.4, 4.5)] {
+        let e = Ellipse::from_limits(&Placement::at([0.0; 3]), v_max, a_max, n).unwrap();
+        let (v, a) = peaks(&e, e.period(), 200_000);
+        assert!((v - v_max).abs() < 1e-6 * v_max, "ellipse {v} vs {v_max}");
+        assert!((a - a_max).abs() < 1e-6 * a_max, "ellipse {a} vs {a_max}");
+        let l = Lemniscate::from_limits(&Placement::at([0.0; 3]), v_max, a_max).unwrap();
+        let (v, a) = peaks(&l, l.period(), 200_000);
+        assert!(
+            (v - v_max).abs() < 1e-6 * v_max,
+            "lemniscate {v} vs {v_max}"
+        );
+        assert!(
+            (a - a_max).abs() < 1e-6 * a_max,
+            "lemniscate {a} vs {a_max}"
+        );
+    }
+}
+
+#[test]
+fn the_yaw_along_the_tangent_points_the_nose_along_the_velocity_and_never_jumps() {
+    let e = ellipse(YawMode::Velocity);
+    let l = lemniscate(YawMode::Velocity);
+    for (name, path, offset, turns) in [
+        ("ellipse", &e as &dyn Path, 0.0, 1.0),
+        ("lemniscate", &l as &dyn Path, 0.3, 0.0),
+    ] {
+        let period = match name {
+            "ellipse" => e.period(),
+            _ => l.period(),
+        };
+        let n = 20_000;
+        let dt = 3.0 * period / f64::from(n);
+        let mut last = path.sample(0.0).yaw;
+        for i in 0..=n {
+            let s = path.sample(f64::from(i) * dt);
+            let heading = s.yaw - offset;
+            let along = Vector3::new(heading.cos(), heading.sin(), 0.0);
+            assert!(
+                (along - s.velocity.normalize()).amax() < 1e-12,
+                "{name} t = {}",
+                f64::from(i) * dt
+            );
+            // Continuous: no 2π jump between neighbouring samples.
+            assert!((s.yaw - last).abs() < 0.05, "{name}: {last} → {}", s.yaw);
+            last = s.yaw;
+        }
+        // After one period: a full turn more on the ellipse, back where it was on the eight.
+        let turned = path.sample(period).yaw - path.sample(0.0).yaw;
+        assert!(
+            (turned - turns * std::f64::consts::TAU).abs() < 1e-9,
+            "{name}: {turned}"
+        );
+    }
+    // Defined at rest: a ramped ellipse starts with the nose along the tangent at φ = 0, +y.
+    let ramped = Ramp::new(Box::new(e), 2.0).unwrap();
+    assert!((ramped.sample(0.0).yaw - PI / 2.0).abs() < 1e-15);
+    assert_eq!(ramped.sample(0.0).velocity, Vector3::zeros());
+}

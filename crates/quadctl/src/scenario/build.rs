@@ -87,7 +87,8 @@ pub(super) fn ideal_sensors(_: &Context<'_>) -> Result<Box<dyn Sensors>, ConfigE
     Ok(Box::new(Ideal))
 }
 
-/// `path.kind = "circle"` and `"pieces"` (docs/scenario-file.md §2–3).
+/// `path.kind = "circle"`, `"pieces"`, `"ellipse"` and `"lemniscate"` (docs/scenario-file.md
+/// §2–3, S41), each with its start ramp `path.ramp_s` (S42).
 pub(super) fn path(ctx: &Context<'_>) -> Result<Box<dyn Path>, ConfigError> {
     ctx.scenario.path.build(ctx.timing.plant_step())
 }

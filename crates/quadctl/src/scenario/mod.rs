@@ -30,7 +30,10 @@ pub mod wind;
 
 pub use disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 pub use kinds::{KindTable, SensorsConfig};
-pub use path::{CircleConfig, PathConfig, PathKind, PiecesConfig};
+pub use path::{
+    CircleConfig, EllipseConfig, EllipseSize, LemniscateConfig, LemniscateSize, PathConfig,
+    PathKind, PiecesConfig, PlanarConfig,
+};
 pub use plant_kind::PlantKind;
 pub use tables::{
     ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, HinfConfig,

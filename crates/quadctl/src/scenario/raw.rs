@@ -1,5 +1,5 @@
-//! Reading the tagged tables of a scenario file (`[path]`, `[[path.piece]]`,
-//! `[[disturbance]]`, `[controller]`, `[controller.filter]`).
+//! Reading the tagged tables of a scenario file (`[[path.piece]]`, `[[disturbance]]`,
+//! `[controller]`, `[controller.filter]`; `[path]` itself in `scenario::path::raw`).
 //!
 //! Each of these tables is a Rust enum whose variants hold only the keys of their `kind`. serde's
 //! own internally tagged enums buffer the table before they read `kind`, which loses the key
@@ -18,7 +18,6 @@
 //! `controller.filter.kind = "third-order"`), and required otherwise.
 
 use super::disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
-use super::path::{CircleConfig, PathConfig, PathKind, PiecesConfig};
 use super::tables::{
     ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, HinfConfig,
 };
@@ -30,80 +29,6 @@ use crate::path::{PieceConfig, PieceKind, PieceShape};
 use crate::scenario::wind::WindGustConfig;
 use crate::wind::WindAxis;
 use serde::Deserialize;
-
-/// `[path]` as the union of its kinds' keys.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PathRaw {
-    kind: PathKind,
-    center_m: Option<[f64; 2]>,
-    radius_m: Option<f64>,
-    z_mean_m: Option<f64>,
-    z_amplitude_m: Option<f64>,
-    period_s: Option<f64>,
-    yaw_rad: Option<f64>,
-    start_m: Option<[f64; 3]>,
-    start_yaw_rad: Option<f64>,
-    piece: Option<Vec<PieceConfig>>,
-}
-
-impl TryFrom<PathRaw> for PathConfig {
-    type Error = KindError;
-
-    fn try_from(r: PathRaw) -> Result<Self, KindError> {
-        let present = [
-            ("center_m", r.center_m.is_some()),
-            ("radius_m", r.radius_m.is_some()),
-            ("z_mean_m", r.z_mean_m.is_some()),
-            ("z_amplitude_m", r.z_amplitude_m.is_some()),
-            ("period_s", r.period_s.is_some()),
-            ("yaw_rad", r.yaw_rad.is_some()),
-            ("start_m", r.start_m.is_some()),
-            ("start_yaw_rad", r.start_yaw_rad.is_some()),
-            ("piece", r.piece.is_some()),
-        ];
-        Ok(match r.kind {
-            PathKind::Circle => {
-                KindKeys::new(
-                    "a path",
-                    "circle",
-                    &[
-                        "kind",
-                        "center_m",
-                        "radius_m",
-                        "z_mean_m",
-                        "z_amplitude_m",
-                        "period_s",
-                        "yaw_rad",
-                    ],
-                )
-                .only(&present)?;
-                let d = CircleConfig::default();
-                PathConfig::Circle(CircleConfig {
-                    center_m: r.center_m.unwrap_or(d.center_m),
-                    radius_m: r.radius_m.unwrap_or(d.radius_m),
-                    z_mean_m: r.z_mean_m.unwrap_or(d.z_mean_m),
-                    z_amplitude_m: r.z_amplitude_m.unwrap_or(d.z_amplitude_m),
-                    period_s: r.period_s.unwrap_or(d.period_s),
-                    yaw_rad: r.yaw_rad.unwrap_or(d.yaw_rad),
-                })
-            }
-            PathKind::Pieces => {
-                let kind = KindKeys::new(
-                    "a path",
-                    "pieces",
-                    &["kind", "start_m", "start_yaw_rad", "piece"],
-                );
-                kind.only(&present)?;
-                PathConfig::Pieces(PiecesConfig {
-                    start_m: kind.required("start_m", r.start_m)?,
-                    start_yaw_rad: r.start_yaw_rad.unwrap_or(0.0),
-                    piece: r.piece.unwrap_or_default(),
-                })
-            }
-        })
-    }
-}
 
 /// `[[path.piece]]` as the union of its kinds' keys.
 #[derive(Deserialize)]

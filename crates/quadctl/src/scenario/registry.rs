@@ -183,6 +183,8 @@ static PATHS: LazyLock<Registry<PathFactory>> = LazyLock::new(|| {
         vec![
             ("circle", super::build::path as PathFactory),
             ("pieces", super::build::path as PathFactory),
+            ("ellipse", super::build::path as PathFactory),
+            ("lemniscate", super::build::path as PathFactory),
         ],
     )
 });

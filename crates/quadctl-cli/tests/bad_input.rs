@@ -247,7 +247,8 @@ fn bad_set_values_name_the_key_and_the_set() {
         (&["plant=[2.0]"], "plant: must be a table"),
         (
             &["path.kind=3"],
-            "path.kind: invalid type: integer `3`, expected one of the words `circle` or `pieces`",
+            "path.kind: invalid type: integer `3`, expected one of the words `circle`, `pieces`, \
+             `ellipse` or `lemniscate`",
         ),
     ] {
         let mut args = vec!["validate", "circle"];
@@ -334,4 +335,98 @@ fn bad_rotor_plant_and_wind_input_exits_2_naming_the_key() {
         let o = quadctl(&["validate", scenario]);
         assert_eq!(o.status.code(), Some(0), "{scenario}: {}", stderr(&o));
     }
+}
+
+#[test]
+fn bad_agile_paths_exit_2_naming_the_key() {
+    let dir = temp_dir("bad-agile");
+    let e = "kind = \"ellipse\"\ncenter_m = [0.0, 0.0, 3.0]\n";
+    let axes = "a_m = 2.0\nb_m = 1.0\nperiod_s = 10.0\n";
+    let limits = "v_max_m_s = 2.0\na_max_m_s2 = 1.0\n";
+    let l = "kind = \"lemniscate\"\ncenter_m = [0.0, 0.0, 3.0]\n";
+    for (i, (path, want)) in [
+        (
+            format!("{e}a_m = -2.0\nb_m = 1.0\nperiod_s = 10.0\n"),
+            "path.a_m: must be > 0",
+        ),
+        (
+            format!("{e}a_m = 2.0\nb_m = 0.0\nperiod_s = 10.0\n"),
+            "path.b_m: must be > 0",
+        ),
+        (
+            format!("{e}a_m = 2.0\nb_m = 1.0\nperiod_s = -1.0\n"),
+            "path.period_s: must be > 0",
+        ),
+        (
+            format!("{e}{limits}ellipticity = 0.9\n"),
+            "path.ellipticity: must be in [1, inf)",
+        ),
+        (
+            format!("{e}v_max_m_s = nan\na_max_m_s2 = 1.0\nellipticity = 1.0\n"),
+            "path.v_max_m_s: must be a finite number",
+        ),
+        (
+            format!("{l}v_max_m_s = 2.0\na_max_m_s2 = -1.0\n"),
+            "path.a_max_m_s2: must be > 0",
+        ),
+        (
+            format!("{e}{axes}ramp_s = -0.5\n"),
+            "path.ramp_s: must be >= 0",
+        ),
+        (
+            format!("{e}{axes}plane = \"yz\"\n"),
+            "path.plane: unknown variant `yz`",
+        ),
+        (
+            format!("{e}{axes}plane = \"xz\"\nyaw = \"velocity\"\n"),
+            "path.yaw: \"velocity\" needs a horizontal path (plane = \"xy\")",
+        ),
+        (
+            format!("{l}{limits}plane = \"xz\"\nyaw = \"velocity\"\n"),
+            "path.yaw: \"velocity\" needs a horizontal path",
+        ),
+        (
+            format!("{e}{axes}{limits}"),
+            "path: `v_max_m_s` cannot be given with `a_m`",
+        ),
+        (
+            format!("{e}{limits}"),
+            "path: `ellipticity` is required for a path of kind \"ellipse\" given `v_max_m_s`",
+        ),
+        (
+            format!("{l}a_m = 1.0\n"),
+            "path: `period_s` is required for a path of kind \"lemniscate\" given `a_m`",
+        ),
+        (
+            "kind = \"circle\"\nramp_s = inf\n".into(),
+            "path.ramp_s: must be a finite number",
+        ),
+        (
+            "kind = \"circle\"\nplane = \"xy\"\n".into(),
+            "path: `plane` is not a key of a path of kind \"circle\"",
+        ),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let file = dir.join(format!("agile{i}.toml"));
+        std::fs::write(
+            &file,
+            format!("name = \"x\"\nduration_s = 1.0\n[path]\n{path}"),
+        )
+        .unwrap();
+        let o = quadctl(&["validate", file.to_str().unwrap()]);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "case {i}: {err}");
+        assert!(err.contains(want), "case {i}: want `{want}` in: {err}");
+        assert!(!err.contains("panicked"), "case {i}: {err}");
+    }
+    // `--set` reaches the new keys too.
+    let o = quadctl(&["validate", "circle", "--set", "path.ramp_s=-1"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("path.ramp_s: must be >= 0"),
+        "{}",
+        stderr(&o)
+    );
 }

@@ -348,3 +348,39 @@ fn a_rotor_plant_run_adds_its_columns_metrics_and_figures_and_reruns_exactly() {
         .get("rotor_saturation_fraction")
         .is_none());
 }
+
+#[test]
+fn the_agile_ellipse_example_runs_and_its_scenario_toml_repeats_it() {
+    let example = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../examples/agile-ellipse.toml"
+    );
+    let out = temp_dir("agile");
+    let o = quadctl(&["run", example, "--out", out.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let metrics: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("metrics.json")).unwrap()).unwrap();
+    assert_eq!(metrics["termination"]["kind"], "completed");
+    let written = std::fs::read_to_string(out.join("scenario.toml")).unwrap();
+    for key in [
+        "kind = \"ellipse\"",
+        "ellipticity = 2.0",
+        "yaw = \"velocity\"",
+        "ramp_s = 2.0",
+    ] {
+        assert!(written.contains(key), "{key} in {written}");
+    }
+    // Running the written scenario repeats the trace byte for byte.
+    let again = temp_dir("agile-again");
+    let o = quadctl(&[
+        "run",
+        out.join("scenario.toml").to_str().unwrap(),
+        "--out",
+        again.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(out.join("trace.csv")).unwrap(),
+        std::fs::read(again.join("trace.csv")).unwrap()
+    );
+}

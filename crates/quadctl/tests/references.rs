@@ -276,9 +276,20 @@ fn docs_define_s1_to_s32_and_the_index_lists_them_all() {
         .flat_map(|f| s_definitions(&f.text).into_iter().map(|(_, n)| n))
         .collect();
     defined.sort_unstable();
-    assert_eq!(defined, (1..=32).collect::<Vec<u32>>());
+    // The paper's S1–S32 and the later labels (S41–S42, the agile paths, …), each once.
+    let mut once = defined.clone();
+    once.dedup();
+    assert_eq!(once, defined, "a label defined twice");
+    assert!(
+        (1..=32).all(|n| defined.contains(&n)),
+        "S1–S32 must all be defined: {defined:?}"
+    );
+    assert!(
+        defined.contains(&41) && defined.contains(&42),
+        "{defined:?}"
+    );
     let index = std::fs::read_to_string(root.join("docs/README.md")).expect("docs/README.md");
-    for n in 1..=32 {
+    for n in &defined {
         assert!(
             index.contains(&format!("| (S{n}) |")),
             "docs/README.md does not index (S{n})"

@@ -251,6 +251,9 @@ fn lemniscate(yaw: YawMode) -> Lemniscate {
     Lemniscate::from_limits(&p, 3.0, 2.0).unwrap()
 }
 
+/// Makes one path.
+type MakePath = fn() -> Box<dyn Path>;
+
 /// Every kind of path, with and without a yaw along the tangent where it has one, each
 /// unramped and ramped over `ramp` seconds.
 fn every_path() -> Vec<(String, Box<dyn Path>)> {
@@ -259,7 +262,7 @@ fn every_path() -> Vec<(String, Box<dyn Path>)> {
         yaw_rad: -1.0,
         ..Placement::at([0.5, 0.5, 4.0])
     };
-    let plain: Vec<(&str, fn() -> Box<dyn Path>)> = vec![
+    let plain: Vec<(&str, MakePath)> = vec![
         ("circle", || Box::new(Circle::paper())),
         ("pieces", || Box::new(stretches())),
         ("ellipse constant", || Box::new(ellipse(YawMode::Constant))),

@@ -64,6 +64,21 @@ pub mod python {
     #![doc = include_str!("../../../docs/python.md")]
 }
 
+/// `docs/se3.md`: the geometric SE(3) controller and its flatness feed-forward (S33–S34).
+pub mod se3 {
+    #![doc = include_str!("../../../docs/se3.md")]
+}
+
+/// `docs/px4.md`: the PX4 multicopter cascade (S35–S38).
+pub mod px4 {
+    #![doc = include_str!("../../../docs/px4.md")]
+}
+
+/// `docs/indi.md`: INDI as the baselines' inner loop (S39–S40).
+pub mod indi {
+    #![doc = include_str!("../../../docs/indi.md")]
+}
+
 /// `docs/extending.md`: the open core — the types that flow, the traits, the registries, adding
 /// a controller, a plant, a sensor and a path.
 pub mod extending {

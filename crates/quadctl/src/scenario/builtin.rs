@@ -22,6 +22,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "hover-gusty",
         include_str!("../../../../scenarios/hover-gusty.toml"),
     ),
+    (
+        "ellipse-rotors",
+        include_str!("../../../../scenarios/ellipse-rotors.toml"),
+    ),
 ];
 
 /// The built-in scenarios, read through the one reader of built-in names and files

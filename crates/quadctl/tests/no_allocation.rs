@@ -179,7 +179,8 @@ fn the_baselines_allocate_nothing_per_step() {
     use quadctl::control::se3::{Feedforward, Se3Inner};
     use quadctl::scenario::ControlLaw;
     // SE(3) (both feed-forwards, PD and INDI) and PX4 (PID and INDI) on the rotor plant.
-    let variants: [(&str, fn(&mut ControlLaw)); 5] = [
+    type Tweak = fn(&mut ControlLaw);
+    let variants: [(&str, Tweak); 5] = [
         ("se3", |_| {}),
         ("se3", |l| {
             if let ControlLaw::Se3 { se3 } = l {

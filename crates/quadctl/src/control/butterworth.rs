@@ -27,7 +27,10 @@ impl ButterworthCoefficients {
         check::positive("cutoff_hz", cutoff_hz)?;
         check::positive("step", h)?;
         let nyquist = 0.5 / h;
-        if cutoff_hz >= nyquist {
+        // f_c h < 1/2 (below Nyquist), formed as a product so that a huge f_c with a tiny h
+        // does not overflow.
+        let ratio = cutoff_hz * h;
+        if ratio >= 0.5 {
             return Err(ParamError::new(
                 "cutoff_hz",
                 Rule::OutOfRange {
@@ -36,10 +39,18 @@ impl ButterworthCoefficients {
                 },
             ));
         }
-        let k = (std::f64::consts::PI * cutoff_hz * h).tan();
+        let k = (std::f64::consts::PI * ratio).tan();
         let s2 = std::f64::consts::SQRT_2;
         let poly = k * k + s2 * k + 1.0;
         let b0 = k * k / poly;
+        if !(b0.is_finite() && b0 > 0.0 && poly.is_finite()) {
+            return Err(ParamError::new(
+                "cutoff_hz",
+                Rule::Other(format!(
+                    "gives no usable filter at a step of {h} s (f_c h = {ratio})"
+                )),
+            ));
+        }
         Ok(Self {
             b0,
             b1: 2.0 * b0,

@@ -33,7 +33,7 @@ pub fn flat_attitude(r: &Reference, g: f64) -> Option<FlatAttitude> {
     let y_c = Vector3::new(-s, co, 0.0);
     let cross = y_c.cross(&z_b);
     let n = cross.norm();
-    if !(n > 0.0) {
+    if n.is_nan() || n <= 0.0 {
         return None;
     }
     let x_b = cross / n;

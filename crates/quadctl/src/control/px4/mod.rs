@@ -49,12 +49,14 @@ pub fn torque_authority(rotors: &RotorParams) -> Vector3<f64> {
     Vector3::new(1.0 / scale_rp, 1.0 / scale_rp, 1.0 / scale_y)
 }
 
-/// The inner loop after the attitude loop.
+/// The inner loop after the attitude loop. One per controller, never in a collection: the
+/// variants stay inline (no pointer in the hot loop) whatever their sizes.
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)]
 enum Inner {
     Pid(Px4Rate),
     /// INDI with its rate gain K_rate \[s⁻¹\] (S40: α_d = K_rate (ω_sp − ω_f)).
-    Indi(Box<Indi>, Vector3<f64>),
+    Indi(Indi, Vector3<f64>),
 }
 
 /// The PX4 cascade as a [`Controller`].
@@ -76,7 +78,7 @@ impl Px4Control {
     /// of it); `indi` is the INDI loop for [`RateLaw::Indi`].
     ///
     /// # Errors
-    /// A position period that is not a whole multiple of `period` (named
+    /// A period not finite and > 0; a position period that is not a whole multiple of it (named
     /// `position_period_s`), a filter cut-off at or above the Nyquist frequency, INDI asked
     /// without its loop.
     pub fn new(
@@ -86,6 +88,7 @@ impl Px4Control {
         period: f64,
         indi: Option<Indi>,
     ) -> Result<Self, ParamError> {
+        crate::error::check::positive("period", period)?;
         let ratio = gains.position_period / period;
         let every = ratio.round();
         if every < 1.0 || (ratio - every).abs() > 1e-9 * ratio.max(1.0) {
@@ -108,7 +111,7 @@ impl Px4Control {
                     },
                 )?,
             ),
-            (RateLaw::Indi, Some(indi)) => Inner::Indi(Box::new(indi), gains.indi_rate_gain),
+            (RateLaw::Indi, Some(indi)) => Inner::Indi(indi, gains.indi_rate_gain),
             (RateLaw::Indi, None) => {
                 return Err(ParamError::new(
                     "rate",

@@ -44,14 +44,17 @@ pub fn rate_setpoint(
         0.0,
         (g.yaw_weight * z.asin()).sin(),
     );
-    let q_target = q_red * UnitQuaternion::new_normalize(yaw_part);
-    let mut e = (q.inverse() * q_target).into_inner();
+    // As PX4 writes it: the yaw factor is not renormalised (it is unit when q_mix is a pure
+    // yaw, and within round-off of it otherwise).
+    let q_target = q_red.into_inner() * yaw_part;
+    let q_inv = q.inverse();
+    let mut e = q_inv.into_inner() * q_target;
     if e.w < 0.0 {
         e = -e;
     }
     let eq = Vector3::new(e.i, e.j, e.k) * 2.0;
     let k = Vector3::new(g.p.x, g.p.y, g.p.z / g.yaw_weight);
-    let feedforward = q.inverse() * Vector3::z() * yaw_rate;
+    let feedforward = q_inv * Vector3::z() * yaw_rate;
     let rate = k.component_mul(&eq) + feedforward;
     Vector3::new(
         rate.x.clamp(-g.rate_max.x, g.rate_max.x),

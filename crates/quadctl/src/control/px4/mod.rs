@@ -69,6 +69,8 @@ pub struct Px4Control {
     position: Px4Position,
     inner: Inner,
     setpoint: Option<PositionSetpoint>,
+    /// The attitude set-point of `setpoint` as Euler angles (for the record) \[rad\].
+    setpoint_euler: Vector3<f64>,
     record: ControlRecord,
 }
 
@@ -127,6 +129,7 @@ impl Px4Control {
             position,
             inner,
             setpoint: None,
+            setpoint_euler: Vector3::zeros(),
             record: ControlRecord::at_rest(Vector3::zeros()),
         })
     }
@@ -195,6 +198,7 @@ impl Controller for Px4Control {
             _ => {
                 let sp = self.position.update(m, r, m.feedback.wrench[0]);
                 self.setpoint = Some(sp);
+                self.setpoint_euler = euler_of(&sp.attitude.to_rotation_matrix().into_inner());
                 sp
             }
         };
@@ -223,7 +227,7 @@ impl Controller for Px4Control {
                 what: "wrench",
             });
         }
-        let eta_d = euler_of(&sp.attitude.to_rotation_matrix().into_inner());
+        let eta_d = self.setpoint_euler;
         self.record = ControlRecord {
             attitude_ref: eta_d,
             attitude_cmd: eta_d,

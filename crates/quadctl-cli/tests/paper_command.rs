@@ -168,8 +168,41 @@ fn paper_on_a_short_grid_writes_every_file_and_consistent_tables() {
         "Moderate turbulence (W20 = 15.4 m/s), mpc-hinf:",
         "Beyond the paper: 3 draws",
         "figures/mc-ecdf-stretches.png",
+        "Beyond the paper: the controllers people fly",
+        "### `ellipse-rotors`",
+        "The paper's claims, read against SE(3) and PX4",
     ] {
         assert!(md.contains(needle), "report.md lacks {needle}");
+    }
+    // The controllers people fly: every controller on every track, each run written with the
+    // controller's own columns, and a claim line per track and baseline.
+    for track in ["circle", "stretches", "circle-rotors", "ellipse-rotors"] {
+        for c in [
+            "mpc-hinf",
+            "backstepping",
+            "se3",
+            "px4",
+            "se3+indi",
+            "px4+indi",
+        ] {
+            let dir = out.join("runs").join(format!("baselines-{track}-{c}"));
+            let trace = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
+            let header = trace.lines().next().unwrap();
+            let baseline = c.starts_with("se3") || c.starts_with("px4");
+            assert_eq!(header.contains("az_ref_m_s2,"), baseline, "{track} {c}");
+            assert_eq!(
+                header.contains("alpha_f_x_rad_s2"),
+                c.ends_with("+indi"),
+                "{track} {c}"
+            );
+        }
+        for c in ["se3", "px4"] {
+            let line = format!("- `{track}`, against `{c}`");
+            assert!(
+                md.lines().any(|l| l.starts_with(&line)),
+                "no claim line {line}"
+            );
+        }
     }
     // The section's runs are written like the grid's; the QP runs with their statistics.
     for name in [

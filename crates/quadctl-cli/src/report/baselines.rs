@@ -243,6 +243,32 @@ impl BaselineSection {
                 rows,
             });
         }
+        d.push(Block::Heading(2, "Where each one breaks".into()));
+        let crashes: Vec<String> = runs
+            .iter()
+            .filter(|r| !r.termination.is_completed())
+            .map(|r| format!("`{}` on `{}`: {}", r.variant.name(), r.track, r.termination))
+            .collect();
+        if crashes.is_empty() {
+            d.push(Block::Paragraph("No run crashed.".into()));
+        } else {
+            d.push(Block::List(crashes));
+        }
+        let s = quadctl::control::px4::torque_authority(
+            &quadctl::model::presets::VehiclePreset::Paper.rotors(),
+        );
+        d.push(Block::Paragraph(format!(
+            "The paper's torque gusts on the ideal plant are 1 N·m, {} of the paper vehicle's roll \
+             authority under PX4's normalisation (S = {} N·m, docs/px4.md §4). PX4's rate \
+             integrator is limited to 0.3 of that authority (MC_RR_INT_LIM, {} N·m), so holding \
+             the gust takes a large proportional term, that is a large attitude error: the \
+             vehicle tilts and drifts away. The SE(3) law has no integrator at all and holds the \
+             gust with a standing attitude error. INDI measures the torque it produces, so it \
+             needs neither.",
+            pct(100.0 / s.x),
+            num(s.x),
+            num(0.3 * s.x)
+        )));
         d.push(Block::Heading(
             2,
             "The paper's claims, read against SE(3) and PX4".into(),

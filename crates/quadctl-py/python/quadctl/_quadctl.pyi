@@ -69,7 +69,7 @@ class Scenario:
     def name(self) -> str: ...
     @property
     def controller(self) -> str:
-        """``controller.kind``: ``"mpc-hinf"`` or ``"backstepping"``."""
+        """``controller.kind``: ``"mpc-hinf"``, ``"backstepping"``, ``"se3"``, ``"px4"`` or a registered kind."""
     @property
     def overrides(self) -> List[Tuple[str, str]]:
         """The values set so far: (key, value as TOML text), in order."""

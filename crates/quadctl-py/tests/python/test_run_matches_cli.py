@@ -123,7 +123,8 @@ def test_trace_frame_is_a_dataframe_of_the_trace():
     ],
 )
 def test_the_baselines_run_from_python_as_from_the_cli(quadctl_bin, tmp_path, controller, values):
-    values = {"duration_s": 3.0, **values}
+    # The kind first, so that its own keys can be set (as `--controller` does on the CLI).
+    values = {"duration_s": 3.0, "controller.kind": controller, **values}
     cli_metrics, _, header, rows = cli_run(quadctl_bin, "circle-rotors", controller, values, tmp_path)
     sc = quadctl.Scenario.load("circle-rotors").with_values(values)
     run = quadctl.run(sc, controller=controller)

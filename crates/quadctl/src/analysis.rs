@@ -289,6 +289,7 @@ mod tests {
             thrust_limited: false,
             tilt_limited: false,
             rotors: Default::default(),
+            sensing: Default::default(),
         }
     }
 

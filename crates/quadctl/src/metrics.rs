@@ -19,8 +19,10 @@
 //! [`run`] is the one way to run a simulation and score it; [`crate::output`] (feature `serde`)
 //! writes `metrics.json` and `timing.json`.
 
+pub mod estimation;
 pub mod run;
 
+pub use estimation::EstimationError;
 pub use run::{run_scored, run_scored_into, score, Keep};
 
 use crate::plant::PlantDiagnostics;
@@ -145,6 +147,12 @@ pub struct Metrics {
         serde(default, skip_serializing_if = "Option::is_none")
     )]
     pub allocation_yaw_dropped_fraction: Option<f64>,
+    /// Sensed runs only (docs/sensing.md §5): the RMS error of what the controller was handed.
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub estimation_error_rms: Option<EstimationError>,
 }
 
 impl Metrics {
@@ -295,6 +303,7 @@ pub struct MetricsAccumulator {
     position_updates: u64,
     thrust_limited: u64,
     tilt_limited: u64,
+    estimation: estimation::EstimationSums,
 }
 
 impl MetricsAccumulator {
@@ -319,6 +328,7 @@ impl MetricsAccumulator {
             position_updates: 0,
             thrust_limited: 0,
             tilt_limited: 0,
+            estimation: Default::default(),
         }
     }
 
@@ -352,6 +362,7 @@ impl MetricsAccumulator {
         self.position_updates += u64::from(row.position_update);
         self.thrust_limited += u64::from(row.thrust_limited);
         self.tilt_limited += u64::from(row.tilt_limited);
+        self.estimation.push(row);
         self.last = Some(Previous {
             t: row.t,
             e,
@@ -378,6 +389,7 @@ impl MetricsAccumulator {
         m.iae = PerCoordinate::from_array(self.iae);
         m.rmse = PerCoordinate::from_array(rmse);
         m.final_max_error = PerCoordinate::from_array(self.final_max.max());
+        m.estimation_error_rms = self.estimation.finish();
         m.iadu = PerInput {
             thrust: self.iadu[0],
             tau_phi: self.iadu[1],

@@ -26,6 +26,7 @@ fn row(k: u64, t: f64, ex: f64, ephi: f64, u1: f64, tau_phi: f64) -> TraceRow {
         thrust_limited: k == 2,
         tilt_limited: false,
         rotors: Default::default(),
+        sensing: Default::default(),
     }
 }
 

@@ -153,9 +153,11 @@ impl Scenario {
         self.simulation.validate()?;
         let limits = self.termination.limits()?;
         let sensors = registry::sensors().resolve(&self.sensors.kind)?(&ctx)?;
+        let (sensors, actuation_delay) = super::sensing::stage(&ctx, sensors)?;
         let controller = registry::controllers().resolve(self.controller.name())?(&ctx)?;
         SimulationBuilder::new(timing, plant, controller, path)
             .sensors(sensors)
+            .actuation_delay(actuation_delay)
             .disturbances(disturbances)
             .wind(wind)
             .initial(initial)

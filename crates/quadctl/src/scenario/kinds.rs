@@ -45,6 +45,24 @@ pub struct SensorsConfig {
         serde(default, skip_serializing_if = "serde_json::Map::is_empty")
     )]
     pub custom: serde_json::Map<String, serde_json::Value>,
+    /// `mocap-imu`: the seed of its streams (default 0; docs/sensing.md §1).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub seed: Option<u64>,
+    /// `mocap-imu`: `[sensors.imu]` (S43).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub imu: Option<super::sensing::ImuConfig>,
+    /// `mocap-imu`: `[sensors.mocap]` (S44).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "Option::is_none")
+    )]
+    pub mocap: Option<super::sensing::MocapConfig>,
 }
 
 #[cfg(feature = "serde")]
@@ -59,6 +77,9 @@ impl Default for SensorsConfig {
             kind: "ideal".into(),
             #[cfg(feature = "serde")]
             custom: serde_json::Map::new(),
+            seed: None,
+            imu: None,
+            mocap: None,
         }
     }
 }

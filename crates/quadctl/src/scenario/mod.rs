@@ -24,6 +24,7 @@ pub mod plant_kind;
 #[doc(hidden)]
 pub mod raw;
 pub mod registry;
+pub mod sensing;
 pub mod tables;
 pub mod vehicle;
 pub mod wind;
@@ -32,6 +33,7 @@ pub use disturbance::{DisturbanceConfig, DisturbanceKind, ProfileConfig};
 pub use kinds::{KindTable, SensorsConfig};
 pub use path::{CircleConfig, PathConfig, PathKind, PiecesConfig};
 pub use plant_kind::PlantKind;
+pub use sensing::{EstimatorConfig, ImuConfig, LatencyConfig, MocapConfig};
 pub use tables::{
     ControlLaw, ControllerConfig, ControllerKind, FilterConfig, FilterKindName, HinfConfig,
     InitialConfig, SimulationConfig, TerminationConfig, TimingConfig,
@@ -89,6 +91,18 @@ pub struct Scenario {
         serde(default, skip_serializing_if = "SensorsConfig::is_default")
     )]
     pub sensors: SensorsConfig,
+    /// `[estimator]` (S45–S46; none by default, and then not written out).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "EstimatorConfig::is_default")
+    )]
+    pub estimator: EstimatorConfig,
+    /// `[latency]` (S47; none by default, and then not written out).
+    #[cfg_attr(
+        feature = "serde",
+        serde(default, skip_serializing_if = "LatencyConfig::is_default")
+    )]
+    pub latency: LatencyConfig,
 }
 
 impl Scenario {
@@ -103,6 +117,8 @@ impl Scenario {
         r.vehicle = self.vehicle.resolved(self.plant.kind());
         r.plant = self.plant.tuned(&tuning);
         r.controller = self.controller.tuned(&tuning);
+        r.sensors = self.sensors.resolved(self.timing.attitude_step_s);
+        r.estimator = self.estimator.resolved();
         r
     }
 

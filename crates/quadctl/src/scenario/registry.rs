@@ -173,7 +173,10 @@ static PLANTS: LazyLock<Registry<PlantFactory>> = LazyLock::new(|| {
 static SENSORS: LazyLock<Registry<SensorsFactory>> = LazyLock::new(|| {
     Registry::new(
         "sensors",
-        vec![("ideal", super::build::ideal_sensors as SensorsFactory)],
+        vec![
+            ("ideal", super::build::ideal_sensors as SensorsFactory),
+            ("mocap-imu", super::sensing::mocap_imu as SensorsFactory),
+        ],
     )
 });
 

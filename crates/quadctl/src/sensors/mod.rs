@@ -1,6 +1,25 @@
 //! What the controller gets to know (docs/extending.md §4): a [`Sensors`] stage turns the
 //! plant's [`TrueState`] into the [`Measurement`] the controller reads. `ideal` ([`Ideal`]) is
 //! the identity: the controller sees the true state at the current step, bit for bit.
+//! `mocap-imu` ([`MocapImu`], docs/sensing.md) is an IMU ([`imu`], S43) and a motion capture
+//! ([`mocap`], S44) with an estimator ([`estimator`], S45–S46); [`latency::Delayed`] delays any
+//! stage's measurements (S47).
+
+pub mod estimator;
+pub mod imu;
+pub mod latency;
+pub mod mocap;
+pub mod mocap_imu;
+pub mod noise;
+pub mod ring;
+pub mod row;
+
+pub use estimator::{EstimatorKind, EstimatorParams};
+pub use imu::{Imu, ImuParams};
+pub use latency::Delayed;
+pub use mocap::{Mocap, MocapParams, MocapSample};
+pub use mocap_imu::{MocapImu, MocapImuParams};
+pub use row::{SensingRow, SENSING_COLUMN_NAMES};
 
 use crate::signals::{Measurement, TrueState};
 

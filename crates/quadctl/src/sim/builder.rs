@@ -27,6 +27,7 @@ pub struct SimulationBuilder {
     initial: PlantState,
     limits: ValidityLimits,
     measure_control_time: bool,
+    actuation_delay: u64,
 }
 
 impl SimulationBuilder {
@@ -51,6 +52,7 @@ impl SimulationBuilder {
             initial: PlantState::from_euler(z, z, z, z),
             limits: ValidityLimits::default(),
             measure_control_time: true,
+            actuation_delay: 0,
         }
     }
 
@@ -81,6 +83,14 @@ impl SimulationBuilder {
     /// The validity set (S11).
     pub fn limits(mut self, limits: ValidityLimits) -> Self {
         self.limits = limits;
+        self
+    }
+
+    /// Actuation latency (S47): each command reaches the plant `steps` plant steps after the
+    /// controller computed it (0, the default: at once). Before the first command arrives the
+    /// plant holds the first one.
+    pub fn actuation_delay(mut self, steps: u64) -> Self {
+        self.actuation_delay = steps;
         self
     }
 
@@ -138,6 +148,15 @@ impl SimulationBuilder {
         } else {
             WindField::calm()
         };
+        // Commands in flight: one per controller update within the delay, and one more.
+        let in_flight = if self.actuation_delay == 0 {
+            1
+        } else {
+            usize::try_from(self.actuation_delay / control_every + 2).unwrap_or(usize::MAX)
+        };
+        let pending = crate::sensors::ring::Ring::new("latency.actuation_s", in_flight)
+            .map_err(|e| ConfigError::new("latency.actuation_s", e.rule))?;
+        let exact_sensing = self.sensors.is_exact();
         Ok(Simulation {
             timing: self.timing,
             plant: self.plant,
@@ -150,6 +169,9 @@ impl SimulationBuilder {
             limits: self.limits,
             control_every,
             measure_control_time: self.measure_control_time,
+            actuation_delay: self.actuation_delay,
+            pending,
+            exact_sensing,
         })
     }
 }
@@ -200,6 +222,11 @@ impl Simulation {
         &self.limits
     }
 
+    /// The actuation latency in plant steps (S47).
+    pub fn actuation_delay(&self) -> u64 {
+        self.actuation_delay
+    }
+
     /// Whether the controller updates are timed.
     pub fn measures_control_time(&self) -> bool {
         self.measure_control_time
@@ -227,6 +254,7 @@ impl Simulation {
             initial: self.initial,
             limits: self.limits,
             measure_control_time: self.measure_control_time,
+            actuation_delay: self.actuation_delay,
         }
         .build()
     }

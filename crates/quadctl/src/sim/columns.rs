@@ -252,14 +252,26 @@ impl RunOutput {
     }
 }
 
+/// The sensing group (docs/sensing.md §5): the controller's view and the IMU's latest sample,
+/// on runs whose controller does not see the exact state.
+pub const SENSING_COLUMNS: ColumnGroup =
+    ColumnGroup::of_row(&crate::sensors::SENSING_COLUMN_NAMES, |row, out| {
+        row.sensing.fill(out)
+    });
+
 impl Simulation {
     /// The columns its trace will have ([`RunOutput::trace_columns`] of its run), known before
-    /// it runs: [`BASE_COLUMNS`], then the plant's own ([`crate::plant::Plant::columns`]).
+    /// it runs: [`BASE_COLUMNS`], then the plant's own ([`crate::plant::Plant::columns`]), then
+    /// [`SENSING_COLUMNS`] when the sensing stage is not exact.
     pub fn trace_columns(&self) -> TraceColumns {
-        match self.plant.columns() {
+        let mut columns = match self.plant.columns() {
             None => TraceColumns::default(),
             Some(c) => TraceColumns::new(&[BASE_COLUMNS, ColumnGroup::of_plant(c)]),
+        };
+        if !self.exact_sensing {
+            columns.groups.push(SENSING_COLUMNS);
         }
+        columns
     }
 }
 
@@ -291,6 +303,7 @@ mod tests {
             thrust_limited: false,
             tilt_limited: true,
             rotors: Default::default(),
+            sensing: Default::default(),
         }
     }
 

@@ -15,7 +15,7 @@ pub mod trace;
 
 pub use crate::plant::rotors::ROTOR_COLUMNS;
 pub use builder::SimulationBuilder;
-pub use columns::{ColumnGroup, TraceColumns, BASE_COLUMNS, TRACE_COLUMNS};
+pub use columns::{ColumnGroup, TraceColumns, BASE_COLUMNS, SENSING_COLUMNS, TRACE_COLUMNS};
 pub use runner::{ControlTimes, RunEnd, RunOutput, Simulation, ATTITUDE_TIMING_EVERY};
 pub use sink::{RowSink, ThinnedRows};
 pub use table::{ColumnWriter, TableSizeError};

@@ -26,7 +26,8 @@ use crate::model::kinematics::wrap_angle;
 use crate::model::{Disturbances, PlantState};
 use crate::path::Path;
 use crate::plant::{Environment, Plant, PlantDiagnostics};
-use crate::sensors::Sensors;
+use crate::sensors::ring::Ring;
+use crate::sensors::{SensingRow, Sensors};
 use crate::signals::{Actuation, ActuatorFeedback, Diagnostics, Measurement, Reference, TrueState};
 use crate::wind::WindField;
 use nalgebra::Vector3;
@@ -53,6 +54,12 @@ pub struct Simulation {
     /// The controller's period in plant steps (≥ 1).
     pub(super) control_every: u64,
     pub(super) measure_control_time: bool,
+    /// Actuation latency (S47) in plant steps: a command reaches the plant this much later.
+    pub(super) actuation_delay: u64,
+    /// Commands on their way to the plant (step due, command), allocated once.
+    pub(super) pending: Ring<(u64, Actuation)>,
+    /// [`Sensors::is_exact`] of the sensing stage.
+    pub(super) exact_sensing: bool,
 }
 
 /// Wall times of the controller updates [µs], one update in [`ATTITUDE_TIMING_EVERY`].
@@ -178,12 +185,14 @@ impl Simulation {
         } else {
             self.sensors.measure(0.0, self.plant.state(), &exact)
         };
+        self.pending.clear();
+        let delay = self.actuation_delay;
         self.controller.reset(&sensed);
         held.record = self.controller.record();
         let mut reference = self.path.sample(0.0);
         let mut actuation = Actuation::nan();
         if let Some((reason, detail)) = self.check(self.plant.state(), &exact, &reference) {
-            sink.push(&self.row(0, 0.0, &exact, &reference, &held, false));
+            sink.push(&self.row(0, 0.0, &exact, &sensed, &reference, &held, false));
             return self.finish(times, diverged(reason, 0.0, detail));
         }
 
@@ -212,12 +221,30 @@ impl Simulation {
                         times.attitude_us.push(us);
                     }
                 }
-                held.feedback = self.plant.command(&actuation);
+                if delay == 0 {
+                    held.feedback = self.plant.command(&actuation);
+                } else {
+                    // (S47): due `delay` steps later; before the first one arrives the plant
+                    // holds the first command, as if it had been sent before t = 0.
+                    self.pending.push((k + delay, actuation));
+                    if k == 0 {
+                        held.feedback = self.plant.command(&actuation);
+                    }
+                }
+            }
+            if delay > 0 {
+                while let Some(&(due, a)) = self.pending.front() {
+                    if due > k {
+                        break;
+                    }
+                    self.pending.pop();
+                    held.feedback = self.plant.command(&a);
+                }
             }
             // The command must be finite before the plant steps with it.
             let finite = actuation.is_finite();
             held.wind = self.wind.sample(k, t);
-            sink.push(&self.row(k, t, &exact, &reference, &held, update));
+            sink.push(&self.row(k, t, &exact, &sensed, &reference, &held, update));
             if let Some(cause) = failure {
                 return self.finish(times, Termination::ControllerError { t, cause });
             }
@@ -240,19 +267,19 @@ impl Simulation {
             let t_next = timing.time(k + 1);
             reference = self.path.sample(t_next);
             exact.refresh_exact(t_next, self.plant.state(), held.feedback);
-            if let Some((reason, detail)) = self.check(self.plant.state(), &exact, &reference) {
-                held.record = self.controller.record_between();
-                sink.push(&self.row(k + 1, t_next, &exact, &reference, &held, false));
-                return self.finish(times, diverged(reason, t_next, detail));
-            }
             if !exact_sensing {
                 sensed = self.sensors.measure(t_next, self.plant.state(), &exact);
+            }
+            if let Some((reason, detail)) = self.check(self.plant.state(), &exact, &reference) {
+                held.record = self.controller.record_between();
+                sink.push(&self.row(k + 1, t_next, &exact, &sensed, &reference, &held, false));
+                return self.finish(times, diverged(reason, t_next, detail));
             }
         }
         // Row N: the final state, the reference at T, the controller's state as advanced by
         // step N − 1, the commands held from step N − 1; no controller runs at T.
         held.record = self.controller.record_between();
-        sink.push(&self.row(n, timing.time(n), &exact, &reference, &held, false));
+        sink.push(&self.row(n, timing.time(n), &exact, &sensed, &reference, &held, false));
         self.finish(times, Termination::Completed)
     }
 
@@ -267,14 +294,17 @@ impl Simulation {
         }
     }
 
-    /// Row k: the true state at t_k (`exact`), the reference at t_k and what is held;
-    /// `update`: the controller ran at this row.
+    /// Row k: the true state at t_k (`exact`), the controller's view `sensed` (written when it
+    /// is not the exact state), the reference at t_k and what is held; `update`: the controller
+    /// ran at this row.
+    #[allow(clippy::too_many_arguments)]
     #[inline]
     fn row(
         &self,
         k: u64,
         t: f64,
         exact: &Measurement,
+        sensed: &Measurement,
         reference: &Reference,
         held: &Held,
         update: bool,
@@ -308,6 +338,11 @@ impl Simulation {
             thrust_limited: position_update && r.thrust_limited,
             tilt_limited: position_update && r.tilt_limited,
             rotors: plant,
+            sensing: if self.exact_sensing {
+                SensingRow::default()
+            } else {
+                SensingRow::of(sensed, exact)
+            },
         }
     }
 

@@ -2,6 +2,7 @@
 //! path at t_k, and the commands in force over [t_k, t_k+1).
 
 use crate::plant::PlantRow;
+use crate::sensors::SensingRow;
 use nalgebra::Vector3;
 
 /// One row of the trace.
@@ -45,6 +46,8 @@ pub struct TraceRow {
     pub tilt_limited: bool,
     /// The plant's part: rotor speeds, their commands and the wind (zero on the ideal plant).
     pub rotors: PlantRow,
+    /// The controller's view and the IMU's sample, where it is not the exact state.
+    pub sensing: SensingRow,
 }
 
 impl TraceRow {
@@ -132,6 +135,7 @@ mod tests {
             thrust_limited: false,
             tilt_limited: false,
             rotors: PlantRow::default(),
+            sensing: SensingRow::default(),
         }
     }
 

@@ -84,6 +84,8 @@ mod tests {
             termination: Default::default(),
             wind: Default::default(),
             sensors: Default::default(),
+            estimator: Default::default(),
+            latency: Default::default(),
         }
     }
 

@@ -22,6 +22,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "hover-gusty",
         include_str!("../../../../scenarios/hover-gusty.toml"),
     ),
+    (
+        "circle-rotors-sensed",
+        include_str!("../../../../scenarios/circle-rotors-sensed.toml"),
+    ),
 ];
 
 /// The built-in scenarios, read through the one reader of built-in names and files

@@ -64,6 +64,11 @@ pub mod python {
     #![doc = include_str!("../../../docs/python.md")]
 }
 
+/// `docs/sensing.md`: the IMU, the motion capture, the estimators and the latencies (S43–S47).
+pub mod sensing {
+    #![doc = include_str!("../../../docs/sensing.md")]
+}
+
 /// `docs/extending.md`: the open core — the types that flow, the traits, the registries, adding
 /// a controller, a plant, a sensor and a path.
 pub mod extending {

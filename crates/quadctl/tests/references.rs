@@ -276,9 +276,10 @@ fn docs_define_s1_to_s32_and_the_index_lists_them_all() {
         .flat_map(|f| s_definitions(&f.text).into_iter().map(|(_, n)| n))
         .collect();
     defined.sort_unstable();
-    assert_eq!(defined, (1..=32).collect::<Vec<u32>>());
+    // The paper's S1–S32, then the labels of the pages beyond it (each defined once).
+    assert_eq!(defined[..32], (1..=32).collect::<Vec<u32>>());
     let index = std::fs::read_to_string(root.join("docs/README.md")).expect("docs/README.md");
-    for n in 1..=32 {
+    for &n in &defined {
         assert!(
             index.contains(&format!("| (S{n}) |")),
             "docs/README.md does not index (S{n})"

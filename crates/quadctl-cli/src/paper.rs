@@ -170,6 +170,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String], mc_runs: u64) -> Result<(), 
         .collect::<Vec<_>>()
         .join(" ");
     let rotors = report::rotors::run(&dir, sets).map_err(failure)?;
+    let sensing = report::sensing::run(sets);
     let monte_carlo = match mc_runs {
         0 => Vec::new(),
         n => report::campaign::section(&dir, n, sets)?,
@@ -180,6 +181,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String], mc_runs: u64) -> Result<(), 
         command,
         constraints: Some(&constraints),
         rotors: Some(&rotors),
+        sensing: Some(&sensing),
         monte_carlo,
     };
     report::write(&dir, &results).map_err(failure)?;

@@ -335,3 +335,130 @@ fn bad_rotor_plant_and_wind_input_exits_2_naming_the_key() {
         assert_eq!(o.status.code(), Some(0), "{scenario}: {}", stderr(&o));
     }
 }
+
+#[test]
+fn bad_sensing_input_exits_2_naming_the_key() {
+    let sensed = "circle-rotors-sensed";
+    for (scenario, sets, want) in [
+        (
+            sensed,
+            &["sensors.imu.gyro_noise_density=-1e-4"][..],
+            "sensors.imu.gyro_noise_density: must be >= 0",
+        ),
+        (
+            sensed,
+            &["sensors.imu.accel_noise_density=-1.0"],
+            "sensors.imu.accel_noise_density: must be >= 0",
+        ),
+        (
+            sensed,
+            &["sensors.mocap.position_sigma_m=-0.001"],
+            "sensors.mocap.position_sigma_m: must be >= 0",
+        ),
+        (
+            sensed,
+            &["sensors.mocap.velocity_sigma_m_s=-0.1"],
+            "sensors.mocap.velocity_sigma_m_s: must be >= 0",
+        ),
+        (
+            sensed,
+            &["sensors.imu.rate_hz=300.0"],
+            "sensors.imu.rate_hz: 300 Hz does not divide the plant rate",
+        ),
+        (
+            sensed,
+            &["sensors.mocap.rate_hz=3000.0"],
+            "sensors.mocap.rate_hz: 3000 Hz does not divide the plant rate",
+        ),
+        (
+            sensed,
+            &["sensors.mocap.latency_s=0.0105"],
+            "sensors.mocap.latency_s: 0.0105 s is not an integer multiple of timing.plant_step_s",
+        ),
+        (
+            sensed,
+            &["sensors.mocap.latency_s=45.0"],
+            "sensors.mocap.latency_s: must be in [0, duration_s = 40 s]",
+        ),
+        (
+            sensed,
+            &["latency.estimate_s=0.0301"],
+            "latency.estimate_s: 0.0301 s is not an integer multiple",
+        ),
+        (
+            sensed,
+            &["latency.actuation_s=41.0"],
+            "latency.actuation_s: must be in [0, duration_s = 40 s]",
+        ),
+        (
+            sensed,
+            &["sensors.mocap.dropout_prob=1.0"],
+            "sensors.mocap.dropout_prob: must be in [0, 1)",
+        ),
+        (
+            sensed,
+            &["sensors.mocap.dropout_prob=-0.5"],
+            "sensors.mocap.dropout_prob: must be in [0, 1)",
+        ),
+        (
+            sensed,
+            &["estimator.k_p_rad_s=-1.0"],
+            "estimator.k_p_rad_s: must be >= 0",
+        ),
+        (
+            sensed,
+            &["estimator.k_i=-0.05"],
+            "estimator.k_i: must be >= 0",
+        ),
+        (
+            sensed,
+            &["estimator.kind=kalman"],
+            "estimator.kind: unknown variant `kalman`",
+        ),
+        (
+            sensed,
+            &["sensors.imu.bias=1.0"],
+            "sensors.imu.bias: unknown field `bias`",
+        ),
+        (
+            "circle",
+            &["sensors.mocap.rate_hz=50.0"],
+            "sensors.mocap: is a key of sensors.kind = \"mocap-imu\"",
+        ),
+        (
+            "circle",
+            &["estimator.kind=complementary"],
+            "estimator.kind: an estimator needs sensors.kind = \"mocap-imu\"",
+        ),
+        (
+            "circle",
+            &[
+                "sensors.kind=mocap-imu",
+                "estimator.delay_compensation=true",
+            ],
+            "estimator.delay_compensation: is a key of estimator.kind = \"complementary\"",
+        ),
+    ] {
+        let mut args = vec!["validate", scenario];
+        for s in sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = quadctl(&args);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{sets:?}: {err}");
+        assert!(err.contains(want), "{sets:?}: want `{want}` in: {err}");
+    }
+    for sets in [
+        &["latency.estimate_s=0.01", "latency.actuation_s=0.005"][..],
+        &[],
+    ] {
+        let mut args = vec!["validate", sensed];
+        for s in sets {
+            args.push("--set");
+            args.push(s);
+        }
+        let o = quadctl(&args);
+        assert_eq!(o.status.code(), Some(0), "{sets:?}: {}", stderr(&o));
+    }
+}

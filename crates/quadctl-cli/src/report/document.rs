@@ -221,6 +221,9 @@ impl Results<'_> {
         if let Some(r) = self.rotors {
             r.push(&mut d);
         }
+        if let Some(s) = self.sensing {
+            s.push(&mut d);
+        }
 
         if let Some(c) = self.constraints {
             c.push(&mut d);

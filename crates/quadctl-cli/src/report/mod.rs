@@ -15,6 +15,7 @@ pub mod doc;
 pub mod document;
 pub mod format;
 pub mod rotors;
+pub mod sensing;
 pub mod summary;
 pub mod tables;
 
@@ -34,6 +35,8 @@ pub struct Results<'a> {
     pub constraints: Option<&'a constraints::Section>,
     /// The section on the rotor-level vehicle, if it was run.
     pub rotors: Option<&'a rotors::RotorSection>,
+    /// The section "Beyond the paper: noise and latency", if it was run.
+    pub sensing: Option<&'a sensing::Section>,
     /// The section "Beyond the paper: N draws" ([`campaign::section`]; empty to leave it out).
     pub monte_carlo: Vec<doc::Block>,
 }

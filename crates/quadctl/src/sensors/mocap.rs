@@ -147,7 +147,7 @@ impl Mocap {
         }
         let lost = noise::uniform(&mut self.dropout) < p.dropout_prob;
         // exp(0) is the identity exactly, and q ⊗ 1 is q bit for bit.
-        let attitude = body.attitude * UnitQuaternion::from_scaled_axis(dtheta);
+        let attitude = body.attitude * noise::rotation_exp(&dtheta);
         (!lost).then_some(MocapSample {
             step,
             position,

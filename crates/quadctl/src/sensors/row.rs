@@ -3,7 +3,7 @@
 //! does not see the exact state.
 
 use crate::signals::Measurement;
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 
 /// The columns of [`SensingRow`], in order.
 pub const SENSING_COLUMN_NAMES: [&str; 18] = [
@@ -26,6 +26,20 @@ pub const SENSING_COLUMN_NAMES: [&str; 18] = [
     "acc_y_m_s2",
     "acc_z_m_s2",
 ];
+
+/// The angle of the rotation a⁻¹ b \[rad\], 2 asin(s) with s = ‖(a⁻¹ b)_xyz‖: for s < 1e-3 by
+/// its series 2s + s³/3 (relative error below 1e-13), otherwise by atan2.
+#[inline]
+pub fn rotation_angle(a: &UnitQuaternion<f64>, b: &UnitQuaternion<f64>) -> f64 {
+    let d = a.inverse() * b;
+    let s2 = d.i * d.i + d.j * d.j + d.k * d.k;
+    if s2 < 1e-6 {
+        let s = s2.sqrt();
+        2.0 * s + s * s2 / 3.0
+    } else {
+        2.0 * s2.sqrt().atan2(d.w.abs())
+    }
+}
 
 /// What the controller was handed at a row, and the error of its attitude.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -64,7 +78,7 @@ impl SensingRow {
             body_rate: m.body_rate,
             gyro,
             accel,
-            attitude_error: m.attitude.angle_to(&exact.attitude),
+            attitude_error: rotation_angle(&m.attitude, &exact.attitude),
         }
     }
 
@@ -80,6 +94,25 @@ impl SensingRow {
         ];
         for (chunk, v) in out.chunks_mut(3).zip(vectors) {
             chunk.copy_from_slice(v.as_slice());
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_rotation_angle_is_that_of_the_relative_rotation() {
+        let a = UnitQuaternion::from_euler_angles(0.1, -0.2, 0.3);
+        for angle in [0.0, 1e-6, 5e-4, 0.02, 1.0, 3.0] {
+            let axis = nalgebra::Unit::new_normalize(Vector3::new(1.0, 2.0, -0.5));
+            let b = a * UnitQuaternion::from_axis_angle(&axis, angle);
+            let got = rotation_angle(&a, &b);
+            assert!(
+                (got - angle).abs() <= 1e-13 * angle.max(1e-3),
+                "{angle}: {got}"
+            );
         }
     }
 }

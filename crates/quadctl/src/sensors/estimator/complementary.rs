@@ -18,6 +18,7 @@ use super::kalman::AxisKalman;
 use super::Estimate;
 use crate::error::ParamError;
 use crate::sensors::mocap::MocapSample;
+use crate::sensors::noise::rotation_exp;
 use crate::sensors::ring::Ring;
 use crate::signals::ImuSample;
 use nalgebra::{UnitQuaternion, Vector3};
@@ -142,7 +143,7 @@ impl Complementary {
     fn predict(&self, s: &FilterState, gyro: &Vector3<f64>, force: &Vector3<f64>) -> FilterState {
         let p = &self.params;
         let dt = p.imu_dt;
-        let mut q = s.q * UnitQuaternion::from_scaled_axis((gyro - s.bias) * dt);
+        let mut q = s.q * rotation_exp(&((gyro - s.bias) * dt));
         q.renormalize_fast();
         let mut a = q.transform_vector(force);
         a.z -= p.gravity;
@@ -164,7 +165,7 @@ impl Complementary {
         let dq = s.q.inverse() * sample.attitude;
         let sign = if dq.w < 0.0 { -1.0 } else { 1.0 };
         let e = Vector3::new(dq.i, dq.j, dq.k) * (2.0 * sign);
-        let mut q = s.q * UnitQuaternion::from_scaled_axis(e * (p.k_p * dt_m));
+        let mut q = s.q * rotation_exp(&(e * (p.k_p * dt_m)));
         q.renormalize_fast();
         let bias = s.bias - e * (p.k_i * dt_m);
         let var_z = p.position_sigma * p.position_sigma;

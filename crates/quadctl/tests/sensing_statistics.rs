@@ -47,8 +47,8 @@ fn imu_white_noise_has_the_sigma_of_its_density() {
         assert!((sg - 1.0e-4 * f64::sqrt(rate)).abs() < 1e-18);
         let mut imu = Imu::new(&p, G, seed).unwrap();
         let n = 20_000;
-        let mut gyro = vec![Vec::with_capacity(n); 3];
-        let mut acc = vec![Vec::with_capacity(n); 3];
+        let mut gyro: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(n)).collect();
+        let mut acc: Vec<Vec<f64>> = (0..3).map(|_| Vec::with_capacity(n)).collect();
         for _ in 0..n {
             let s = imu.sample(0.0, &state);
             for i in 0..3 {

@@ -4,8 +4,9 @@
 //! 10 ms latency with delay compensation). The target: at most 30 % on top.
 //! Run with `cargo bench -p quadctl --bench sensing`.
 //!
-//! Measured on the development VM (2 shared cores, noisy): see the report of issue 18 and
-//! docs/sensing.md §7.
+//! Measured on the development VM (2 shared cores, loaded): fastest 36.4 ms (ideal) and
+//! 48.0 ms (sensed), medians 59.3 ms and 50.0 ms (the load dominates them); by instruction count
+//! (callgrind) +37 % (docs/sensing.md §7).
 
 use divan::{black_box, Bencher};
 use quadctl::metrics::{run_scored, Keep};

@@ -209,7 +209,7 @@ mod tests {
         assert_eq!(s.angular_rate, Vector3::new(0.1, -0.2, 0.3));
         assert!((s.specific_force - Vector3::new(0.0, 0.0, 9.81)).amax() < 1e-12);
         assert_eq!(s.t, 0.25);
-        // Tilted by 90° about x: gravity's reaction lies along the body's −y... checked by R.
+        // Rolled by 0.3 rad, accelerating along x: the specific force is Rᵀ(v̇ + g e₃).
         let mut st = hover(0.0);
         st.body.attitude = nalgebra::UnitQuaternion::from_euler_angles(0.3, 0.0, 0.0);
         st.acceleration = Vector3::new(1.0, 0.0, 0.0);

@@ -171,6 +171,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String], mc_runs: u64) -> Result<(), 
         .join(" ");
     let rotors = report::rotors::run(&dir, sets).map_err(failure)?;
     let baselines = report::baselines::run(&dir, sets).map_err(failure)?;
+    let sensing = report::sensing::run(sets);
     let monte_carlo = match mc_runs {
         0 => Vec::new(),
         n => report::campaign::section(&dir, n, sets)?,
@@ -182,6 +183,7 @@ pub fn paper(out: Option<PathBuf>, sets: &[String], mc_runs: u64) -> Result<(), 
         constraints: Some(&constraints),
         rotors: Some(&rotors),
         baselines: Some(&baselines),
+        sensing: Some(&sensing),
         monte_carlo,
     };
     report::write(&dir, &results).map_err(failure)?;

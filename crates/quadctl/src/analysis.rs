@@ -290,6 +290,7 @@ mod tests {
             tilt_limited: false,
             rotors: Default::default(),
             control: Default::default(),
+            sensing: Default::default(),
         }
     }
 

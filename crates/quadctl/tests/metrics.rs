@@ -27,6 +27,7 @@ fn row(k: u64, t: f64, ex: f64, ephi: f64, u1: f64, tau_phi: f64) -> TraceRow {
         tilt_limited: false,
         rotors: Default::default(),
         control: Default::default(),
+        sensing: Default::default(),
     }
 }
 

@@ -16,6 +16,7 @@ pub mod doc;
 pub mod document;
 pub mod format;
 pub mod rotors;
+pub mod sensing;
 pub mod summary;
 pub mod tables;
 
@@ -37,6 +38,8 @@ pub struct Results<'a> {
     pub rotors: Option<&'a rotors::RotorSection>,
     /// The section "Beyond the paper: the controllers people fly", if it was run.
     pub baselines: Option<&'a baselines::BaselineSection>,
+    /// The section "Beyond the paper: noise and latency", if it was run.
+    pub sensing: Option<&'a sensing::Section>,
     /// The section "Beyond the paper: N draws" ([`campaign::section`]; empty to leave it out).
     pub monte_carlo: Vec<doc::Block>,
 }

@@ -26,6 +26,10 @@ pub const BUILTIN: &[(&str, &str)] = &[
         "ellipse-rotors",
         include_str!("../../../../scenarios/ellipse-rotors.toml"),
     ),
+    (
+        "circle-rotors-sensed",
+        include_str!("../../../../scenarios/circle-rotors-sensed.toml"),
+    ),
 ];
 
 /// The built-in scenarios, read through the one reader of built-in names and files

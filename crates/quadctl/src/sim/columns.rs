@@ -264,16 +264,27 @@ impl RunOutput {
     }
 }
 
+/// The sensing group (docs/sensing.md §5): the controller's view and the IMU's latest sample,
+/// on runs whose controller does not see the exact state.
+pub const SENSING_COLUMNS: ColumnGroup =
+    ColumnGroup::of_row(&crate::sensors::SENSING_COLUMN_NAMES, |row, out| {
+        row.sensing.fill(out)
+    });
+
 impl Simulation {
     /// The columns its trace will have ([`RunOutput::trace_columns`] of its run), known before
     /// it runs: [`BASE_COLUMNS`], then the plant's own ([`crate::plant::Plant::columns`]),
-    /// then the controller's ([`crate::control::Controller::columns`]).
+    /// then the controller's ([`crate::control::Controller::columns`]), then
+    /// [`SENSING_COLUMNS`] when the sensing stage is not exact.
     pub fn trace_columns(&self) -> TraceColumns {
         // One allocation, as for the base columns alone.
-        let mut groups = Vec::with_capacity(3);
+        let mut groups = Vec::with_capacity(4);
         groups.push(BASE_COLUMNS);
         groups.extend(self.plant.columns().map(ColumnGroup::of_plant));
         groups.extend(self.controller.columns().map(ColumnGroup::of_controller));
+        if !self.exact_sensing {
+            groups.push(SENSING_COLUMNS);
+        }
         TraceColumns { groups }
     }
 }
@@ -307,6 +318,7 @@ mod tests {
             tilt_limited: true,
             rotors: Default::default(),
             control: Default::default(),
+            sensing: Default::default(),
         }
     }
 

@@ -3,6 +3,7 @@
 
 use crate::control::ControlRow;
 use crate::plant::PlantRow;
+use crate::sensors::SensingRow;
 use nalgebra::Vector3;
 
 /// One row of the trace.
@@ -49,6 +50,8 @@ pub struct TraceRow {
     /// The controller's part: the reference's flat outputs, the commanded wrench and what the
     /// controller adds (filled only for a controller with its own columns, zero otherwise).
     pub control: ControlRow,
+    /// The controller's view and the IMU's sample, where it is not the exact state.
+    pub sensing: SensingRow,
 }
 
 impl TraceRow {
@@ -137,6 +140,7 @@ mod tests {
             tilt_limited: false,
             rotors: PlantRow::default(),
             control: ControlRow::default(),
+            sensing: SensingRow::default(),
         }
     }
 

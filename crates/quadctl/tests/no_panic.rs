@@ -17,9 +17,7 @@
 //! - wind: [`DrydenTurbulence::new`], [`WindField::new`] (then `sample`),
 //!   [`ContinuousFilter::first_order`], [`ContinuousFilter::second_order`] (then
 //!   `discretise`, `stationary_covariance`);
-//! - the baselines: `ButterworthCoefficients::new`, `LowPassDerivative::new`, `Indi::new`,
-//!   `Se3Gains::new`, `Se3Control::new`, `Px4Gains::new`, `Px4Control::new` (then one update
-//!   each, whose wrench must be finite and, for PX4, within its thrust range);
+//! - the baselines (in `no_panic_baselines.rs`);
 //! - path: [`Circle::new`], [`Pieces::new`] (then `sample`);
 //! - sim: [`Timing::new`], [`ValidityLimits::new`], [`ThinnedRows::new`],
 //!   [`ColumnWriter::rows_for`].
@@ -44,7 +42,6 @@ use quadctl::model::{
     ActuatorLimits, Disturbances, EulerTrig, PlantParams, PlantState, RigidBody, VehicleParams,
 };
 use quadctl::path::{Circle, PieceConfig, PieceShape, Pieces};
-use quadctl::signals::{Measurement, Reference};
 use quadctl::sim::termination::MAX_TILT;
 use quadctl::sim::timing::MAX_STEPS;
 use quadctl::sim::{ColumnWriter, ThinnedRows, Timing, ValidityLimits};
@@ -52,50 +49,8 @@ use quadctl::wind::dryden::ContinuousFilter;
 use quadctl::wind::{DrydenParams, DrydenTurbulence, WindField, WindSpec};
 use std::f64::consts::FRAC_PI_2;
 
-/// Values that break naive code, and the extremes of `f64`.
-const SPECIAL: [f64; 18] = [
-    f64::NAN,
-    f64::INFINITY,
-    f64::NEG_INFINITY,
-    0.0,
-    -0.0,
-    1.0,
-    -1.0,
-    f64::MIN_POSITIVE,
-    5e-324,
-    -5e-324,
-    f64::EPSILON,
-    f64::MAX,
-    f64::MIN,
-    1e300,
-    -1e300,
-    1e-300,
-    1e154,
-    1e-154,
-];
-
-/// An arbitrary `f64`: a special value, any bit pattern, or a plausible magnitude (so that the
-/// `Ok` paths are exercised too).
-fn num() -> impl Strategy<Value = f64> {
-    prop_oneof![
-        3 => prop::sample::select(SPECIAL.to_vec()),
-        2 => any::<f64>(),
-        3 => -100.0..100.0f64,
-        2 => 0.0..2.0f64,
-    ]
-}
-
-fn vec3() -> impl Strategy<Value = Vector3<f64>> {
-    [num(), num(), num()].prop_map(Vector3::from)
-}
-
-fn finite(v: f64) -> bool {
-    v.is_finite()
-}
-
-fn all_finite<'a>(values: impl IntoIterator<Item = &'a f64>) -> bool {
-    values.into_iter().all(|v| v.is_finite())
-}
+mod arbitrary;
+use arbitrary::*;
 
 /// A value within `[lo, hi]`, or NaN.
 fn within_or_nan(v: f64, lo: f64, hi: f64) -> bool {
@@ -121,29 +76,6 @@ fn check_plant(p: &PlantParams) {
     );
     assert!((0..3).all(|i| j[(i, i)] > 0.0), "{p:?}");
     assert!((j - j.transpose()).amax() <= 1e-15 * j.amax(), "{p:?}");
-}
-
-fn vehicle() -> impl Strategy<Value = Result<VehicleParams, quadctl::ConfigError>> {
-    (num(), num(), num(), vec3()).prop_map(|(m, l, g, j)| VehicleParams::new(m, l, g, j))
-}
-
-/// A vehicle that is valid (arbitrary numbers within the rules).
-fn valid_vehicle() -> impl Strategy<Value = VehicleParams> {
-    vehicle().prop_map(|v| v.unwrap_or_else(|_| VehicleParams::paper()))
-}
-
-fn measurement() -> impl Strategy<Value = Measurement> {
-    (vec3(), vec3(), vec3(), vec3()).prop_map(|(position, velocity, eta, eta_dot)| {
-        Measurement::from_euler(position, velocity, eta, eta_dot)
-    })
-}
-
-fn path_sample() -> impl Strategy<Value = Reference> {
-    (vec3(), vec3(), vec3(), num()).prop_map(|(position, velocity, acceleration, yaw)| Reference {
-        velocity,
-        acceleration,
-        ..Reference::hold(position, yaw)
-    })
 }
 
 fn integral() -> impl Strategy<Value = IntegralAction> {
@@ -363,63 +295,6 @@ proptest! {
         let b = BacksteppingGains { phi: gains, ..BacksteppingGains::default() };
         if let Ok(mut c) = BacksteppingAttitude::new(&v, &b, h_att, action) {
             let _ = c.update(&input);
-        }
-    }
-
-    #[test]
-    fn baselines(
-        v in valid_vehicle(),
-        kp in [num(), num(), num()],
-        k in [num(), num()],
-        h in num(),
-        cutoff in num(),
-        limits in [num(), num()],
-        p4 in [num(), num(), num(), num()],
-        m in measurement(),
-        r in path_sample(),
-    ) {
-        use quadctl::control::butterworth::{ButterworthCoefficients, LowPassDerivative};
-        use quadctl::control::indi::Indi;
-        use quadctl::control::px4::{Px4Control, Px4Gains, Px4Settings, RateLaw};
-        use quadctl::control::se3::{Feedforward, Se3Control, Se3Gains, Se3Vehicle};
-        use quadctl::control::Controller;
-        if let Ok(c) = ButterworthCoefficients::new(cutoff, h) {
-            prop_assert!(all_finite(c.values().iter()));
-        }
-        let _ = LowPassDerivative::new(cutoff, h).map(|mut d| d.update(&m.position));
-        let inertia = Matrix3::from_diagonal(&v.inertia());
-        let indi = Indi::new(cutoff, h, inertia, None).ok();
-        let vehicle = Se3Vehicle { mass: v.mass(), gravity: v.gravity(), inertia };
-        for ff in [Feedforward::None, Feedforward::Flatness] {
-            if let Ok(g) = Se3Gains::new(kp, kp, k[0], k[1]) {
-                prop_assert!(g.kp().iter().all(|x| finite(*x) && *x > 0.0));
-                if let Ok(mut c) = Se3Control::new(g, ff, vehicle, indi.clone(), h) {
-                    c.reset(&m);
-                    if let Ok(quadctl::signals::Actuation::Wrench { thrust, torque }) = c.update(0.0, &m, &r) {
-                        prop_assert!(finite(thrust) && all_finite(torque.iter()));
-                    }
-                }
-            }
-        }
-        let settings = Px4Settings {
-            position_period_s: p4[0],
-            pos_p: kp,
-            tilt_max_rad: p4[1],
-            yaw_weight: p4[2],
-            rate_d_cutoff_hz: p4[3],
-            rate: if indi.is_some() { RateLaw::Indi } else { RateLaw::Pid },
-            ..Px4Settings::default()
-        };
-        if let Ok(g) = Px4Gains::new(&settings, limits[0], limits[1], [1.0, 1.0, 0.5]) {
-            let (lo, hi) = g.thrust_range();
-            prop_assert!(finite(lo) && finite(hi) && lo >= 0.0 && lo < hi);
-            if let Ok(mut c) = Px4Control::new(g, v.mass(), v.gravity(), h, indi.clone()) {
-                c.reset(&m);
-                if let Ok(quadctl::signals::Actuation::Wrench { thrust, torque }) = c.update(0.0, &m, &r) {
-                    prop_assert!(finite(thrust) && all_finite(torque.iter()));
-                    prop_assert!(thrust >= lo && thrust <= hi);
-                }
-            }
         }
     }
 

@@ -135,9 +135,10 @@ fn flatness_feedforward_tracks_to_order_h_and_far_better_than_none() {
     assert!(none > 20.0 * fine, "none {none} vs flatness {fine}");
 }
 
-/// `se3` holding 2 m on the ideal plant (design model, a box that never binds) with `extra`
-/// keys, for `duration` s.
-fn hover(inner: &str, extra: &str, duration: f64) -> RunOutput {
+/// `se3` with `inner` holding 2 m on the ideal plant (design model, a box that never binds)
+/// for `duration` s, its INDI filter at `cutoff` Hz, with `extra` keys after `[plant]`'s (the
+/// `[initial]` table among them).
+fn hover(inner: &str, extra: &str, duration: f64, cutoff: f64) -> RunOutput {
     let text = format!(
         r#"name = "indi"
 duration_s = {duration}
@@ -153,12 +154,12 @@ start_m = [0.0, 0.0, 2.0]
 [[path.piece]]
 kind = "hold"
 duration_s = {duration}
-[initial]
-position_m = [0.0, 0.0, 2.0]
 [controller]
 kind = "se3"
 [controller.se3]
 inner = "{inner}"
+[controller.se3.indi]
+cutoff_hz = {cutoff}
 "#
     );
     let s: Scenario = toml::from_str(&text).unwrap();
@@ -169,9 +170,8 @@ inner = "{inner}"
 
 /// The roll error φ − φ_d at the end of a run with a constant body-torque disturbance.
 fn steady_roll_error(inner: &str) -> f64 {
-    let gust =
-        "[[disturbance]]\nchannel = \"torque_x\"\nkind = \"step\"\nvalue = 0.05\nstart_s = 1.0\n";
-    let out = hover(inner, gust, 8.0);
+    let extra = "[initial]\nposition_m = [0.0, 0.0, 2.0]\n[[disturbance]]\nchannel = \"torque_x\"\nkind = \"step\"\nvalue = 0.05\nstart_s = 1.0\n";
+    let out = hover(inner, extra, 8.0, 8.0);
     let last = out.trace.rows.last().unwrap();
     last.attitude_error().x
 }
@@ -193,40 +193,11 @@ fn indi_rejects_a_constant_torque_without_an_integrator() {
 /// The roll response from 0.3 rad at hover, φ(t) on [0, 1.5] s, with the plant's inertia
 /// scaled by `scale` (the design inertia stays nominal).
 fn roll_response(inner: &str, scale: f64, cutoff: f64) -> Vec<f64> {
-    let extra = format!("inertia_scale = {scale}\n[initial]\neuler_rad = [0.3, 0.0, 0.0]\nposition_m = [0.0, 0.0, 2.0]");
-    // `[initial]` comes from `extra` here: drop the one of the template.
-    let out = hover_with_initial(inner, &extra, cutoff);
-    out.trace.rows.iter().map(|r| r.eta.x).collect()
-}
-
-fn hover_with_initial(inner: &str, extra: &str, cutoff: f64) -> RunOutput {
-    let text = format!(
-        r#"name = "indi"
-duration_s = 1.5
-[plant]
-kind = "ideal"
-cross_inertia_kg_m2 = [0.0, 0.0, 0.0]
-thrust_max_n = 100.0
-torque_max_n_m = [10.0, 10.0, 10.0]
-{extra}
-[path]
-kind = "pieces"
-start_m = [0.0, 0.0, 2.0]
-[[path.piece]]
-kind = "hold"
-duration_s = 1.5
-[controller]
-kind = "se3"
-[controller.se3]
-inner = "{inner}"
-[controller.se3.indi]
-cutoff_hz = {cutoff}
-"#
+    let extra = format!(
+        "inertia_scale = {scale}\n[initial]\neuler_rad = [0.3, 0.0, 0.0]\nposition_m = [0.0, 0.0, 2.0]"
     );
-    let s: Scenario = toml::from_str(&text).unwrap();
-    let out = s.build().unwrap().run();
-    assert_eq!(out.termination, Termination::Completed);
-    out
+    let out = hover(inner, &extra, 1.5, cutoff);
+    out.trace.rows.iter().map(|r| r.eta.x).collect()
 }
 
 /// max_t |φ_scaled(t) − φ_nominal(t)| / φ(0) over inertia scales 0.7 and 1.3.

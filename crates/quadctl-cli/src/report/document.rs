@@ -221,12 +221,14 @@ impl Results<'_> {
         if let Some(r) = self.rotors {
             r.push(&mut d);
         }
-        if let Some(s) = self.sensing {
-            s.push(&mut d);
-        }
 
+        // The controllers people fly, then how they all fare on what a vehicle knows.
         if let Some(b) = self.baselines {
             b.push(&mut d);
+        }
+
+        if let Some(s) = self.sensing {
+            s.push(&mut d);
         }
 
         if let Some(c) = self.constraints {

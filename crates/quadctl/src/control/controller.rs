@@ -83,26 +83,7 @@ impl std::fmt::Debug for ControlColumns {
 }
 
 /// The flat outputs and the commanded body wrench (docs/simulation.md §3): what a run of the
-/// SE(3) or PX4 law needs to be replayed against another implementation.
-const FLAT_WRENCH_NAMES: [&str; 15] = [
-    "ax_ref_m_s2",
-    "ay_ref_m_s2",
-    "az_ref_m_s2",
-    "jx_ref_m_s3",
-    "jy_ref_m_s3",
-    "jz_ref_m_s3",
-    "sx_ref_m_s4",
-    "sy_ref_m_s4",
-    "sz_ref_m_s4",
-    "psi_dot_ref_rad_s",
-    "psi_ddot_ref_rad_s2",
-    "u1_cmd_n",
-    "tau_x_cmd_n_m",
-    "tau_y_cmd_n_m",
-    "tau_z_cmd_n_m",
-];
-
-/// [`FLAT_WRENCH_NAMES`], then INDI's ω̇_f.
+/// SE(3) or PX4 law needs to be replayed against another implementation; then INDI's ω̇_f.
 const FLAT_WRENCH_INDI_NAMES: [&str; 18] = [
     "ax_ref_m_s2",
     "ay_ref_m_s2",
@@ -123,6 +104,9 @@ const FLAT_WRENCH_INDI_NAMES: [&str; 18] = [
     "alpha_f_y_rad_s2",
     "alpha_f_z_rad_s2",
 ];
+
+/// The first 15 of [`FLAT_WRENCH_INDI_NAMES`]: without ω̇_f.
+const FLAT_WRENCH_NAMES: &[&str] = FLAT_WRENCH_INDI_NAMES.split_at(15).0;
 
 fn fill_flat_wrench(r: &ControlRow, out: &mut [f64]) {
     let v = [
@@ -152,7 +136,7 @@ fn fill_flat_wrench(r: &ControlRow, out: &mut [f64]) {
 impl ControlColumns {
     /// The flat outputs to the snap, ψ̇_r, ψ̈_r and the commanded body wrench.
     pub const FLAT_WRENCH: Self = Self {
-        names: &FLAT_WRENCH_NAMES,
+        names: FLAT_WRENCH_NAMES,
         fill: fill_flat_wrench,
     };
 
@@ -161,6 +145,31 @@ impl ControlColumns {
         names: &FLAT_WRENCH_INDI_NAMES,
         fill: fill_flat_wrench,
     };
+}
+
+/// The input check every built-in law makes first: a measurement or reference that is not
+/// finite is refused, naming `controller`.
+///
+/// # Errors
+/// [`ControlError::NonFiniteInput`] naming `measurement` or `reference`.
+pub fn check_inputs(
+    controller: &'static str,
+    measurement: &Measurement,
+    reference: &Reference,
+) -> Result<(), ControlError> {
+    if !measurement.is_finite() {
+        return Err(ControlError::NonFiniteInput {
+            controller,
+            what: "measurement",
+        });
+    }
+    if !reference.is_finite() {
+        return Err(ControlError::NonFiniteInput {
+            controller,
+            what: "reference",
+        });
+    }
+    Ok(())
 }
 
 /// A whole flight controller as the simulator drives it.

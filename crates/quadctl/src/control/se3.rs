@@ -8,7 +8,7 @@
 //! τ = J (−k_R e_R − k_ω e_ω) + ω × Jω            (S33, e_ω = ω − (0, 0, ψ̇_r))
 //! ```
 
-use super::controller::{ControlColumns, ControlRecord, ControlRow, Controller};
+use super::controller::{check_inputs, ControlColumns, ControlRecord, ControlRow, Controller};
 use super::flatness::flat_attitude;
 use super::indi::Indi;
 use crate::error::{check, ControlError, ParamError};
@@ -251,18 +251,7 @@ impl Controller for Se3Control {
         measurement: &Measurement,
         reference: &Reference,
     ) -> Result<Actuation, ControlError> {
-        if !measurement.is_finite() {
-            return Err(ControlError::NonFiniteInput {
-                controller: NAME,
-                what: "measurement",
-            });
-        }
-        if !reference.is_finite() {
-            return Err(ControlError::NonFiniteInput {
-                controller: NAME,
-                what: "reference",
-            });
-        }
+        check_inputs(NAME, measurement, reference)?;
         let (thrust, torque, rot_d) = self.law(measurement, reference)?;
         if !(thrust.is_finite() && torque.iter().all(|x| x.is_finite())) {
             return Err(ControlError::NonFiniteOutput {

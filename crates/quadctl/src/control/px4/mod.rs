@@ -12,7 +12,7 @@ mod settings;
 
 pub use settings::{Px4Gains, Px4Settings, RateLaw};
 
-use super::controller::{ControlColumns, ControlRecord, ControlRow, Controller};
+use super::controller::{check_inputs, ControlColumns, ControlRecord, ControlRow, Controller};
 use super::indi::Indi;
 use super::se3::euler_of;
 use crate::error::{ControlError, ParamError};
@@ -179,18 +179,7 @@ impl Controller for Px4Control {
         m: &Measurement,
         r: &Reference,
     ) -> Result<Actuation, ControlError> {
-        if !m.is_finite() {
-            return Err(ControlError::NonFiniteInput {
-                controller: NAME,
-                what: "measurement",
-            });
-        }
-        if !r.is_finite() {
-            return Err(ControlError::NonFiniteInput {
-                controller: NAME,
-                what: "reference",
-            });
-        }
+        check_inputs(NAME, m, r)?;
         let outer = self.count.is_multiple_of(self.position_every);
         self.count += 1;
         let sp = match self.setpoint {

@@ -246,8 +246,8 @@ fn bad_agile_paths_are_refused_naming_the_key() {
             "`center_m` takes 2 values on a path of kind \"circle\", got 3",
         ),
         (
-            "kind = \"circle\"\nyaw = \"velocity\"\n".into(),
-            "`yaw` is not a key of a path of kind \"circle\"",
+            "kind = \"pieces\"\nstart_m = [0.0, 0.0, 1.0]\nyaw = \"velocity\"\n".into(),
+            "`yaw` is not a key of a path of kind \"pieces\"",
         ),
         (
             "kind = \"ellipse\"\ncenter_m = [0.0, nan, 1.0]\na_m = 1.0\nb_m = 1.0\nperiod_s = 3.0\n"

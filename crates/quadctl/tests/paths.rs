@@ -264,6 +264,9 @@ fn every_path() -> Vec<(String, Box<dyn Path>)> {
     };
     let plain: Vec<(&str, MakePath)> = vec![
         ("circle", || Box::new(Circle::paper())),
+        ("circle velocity", || {
+            Box::new(Circle::paper().with_yaw_along_velocity())
+        }),
         ("pieces", || Box::new(stretches())),
         ("ellipse constant", || Box::new(ellipse(YawMode::Constant))),
         ("ellipse velocity", || Box::new(ellipse(YawMode::Velocity))),
@@ -422,6 +425,29 @@ fn the_yaw_along_the_tangent_points_the_nose_along_the_velocity_and_never_jumps(
             (turned - turns * std::f64::consts::TAU).abs() < 1e-9,
             "{name}: {turned}"
         );
+    }
+    // The circle: the nose along the horizontal velocity (its height oscillates), a full turn
+    // a lap, the yaw rate ω; the constant-yaw circle is the paper's, bit for bit.
+    let c = Circle::new([0.5, -0.5], 1.5, 3.0, 1.0, 8.0, 0.2)
+        .unwrap()
+        .with_yaw_along_velocity();
+    for i in 0..=400 {
+        let s = c.sample(f64::from(i) * 0.05);
+        let heading = s.yaw - 0.2;
+        let along = Vector3::new(heading.cos(), heading.sin(), 0.0);
+        let horizontal = Vector3::new(s.velocity.x, s.velocity.y, 0.0).normalize();
+        assert!(
+            (along - horizontal).amax() < 1e-12,
+            "circle t = {}",
+            f64::from(i) * 0.05
+        );
+        assert_eq!(s.yaw_rate, std::f64::consts::TAU / 8.0);
+    }
+    assert!((c.sample(8.0).yaw - c.sample(0.0).yaw - std::f64::consts::TAU).abs() < 1e-12);
+    let paper = Circle::paper();
+    for t in [0.0, 1.234, 39.999] {
+        assert_eq!(paper.sample(t).yaw, 0.0);
+        assert_eq!(paper.sample(t).yaw_rate, 0.0);
     }
     // Defined at rest: a ramped ellipse starts with the nose along the tangent at φ = 0, +y.
     let ramped = Ramp::new(Box::new(e), 2.0).unwrap();

@@ -4,6 +4,9 @@
 //! x = cx + r cos ωt,   y = cy + r sin ωt,   z = z_mean − z_amplitude cos ωt,   ψ = yaw,   ω = 2π/period
 //! ```
 //!
+//! With the yaw along the velocity ([`Circle::with_yaw_along_velocity`], S41) the heading of the
+//! horizontal tangent is added: ψ = yaw + ωt + π/2 (ψ̇ = ω, ψ̈ = 0), continuous (not wrapped).
+//!
 //! The paper's: cx = cy = 0, r = 0.5 m, z = 3 − 2 cos(πt/20) m, ψ = 0.
 
 use super::Path;
@@ -24,8 +27,10 @@ pub struct Circle {
     z_amplitude: f64,
     /// Period [s].
     period: f64,
-    /// Constant yaw ψr [rad].
+    /// Constant yaw ψr [rad] (the offset from the tangent's heading with `along_velocity`).
     yaw: f64,
+    /// ψr follows the heading of the horizontal tangent (S41).
+    along_velocity: bool,
     /// The products of r, a and ω that `sample` multiplies by sin and cos, formed once (in the
     /// order `sample` once formed them at every call, so the bits are the same).
     k: Products,
@@ -79,6 +84,7 @@ impl Circle {
             z_amplitude: 2.0,
             period: 40.0,
             yaw: 0.0,
+            along_velocity: false,
             k: Products::new(0.5, 2.0, 40.0),
         }
     }
@@ -105,6 +111,7 @@ impl Circle {
             z_amplitude: check::finite("z_amplitude", z_amplitude)?,
             period: check::positive("period", period)?,
             yaw: check::finite("yaw", yaw)?,
+            along_velocity: false,
             k: Products::new(radius, z_amplitude, period),
         })
     }
@@ -138,6 +145,15 @@ impl Circle {
     pub fn yaw(&self) -> f64 {
         self.yaw
     }
+
+    /// The same circle with ψr = yaw + the heading of its horizontal tangent, ωt + π/2 (S41;
+    /// the tangent of x = r cos ωt, y = r sin ωt points along (−sin ωt, cos ωt)).
+    pub fn with_yaw_along_velocity(self) -> Self {
+        Self {
+            along_velocity: true,
+            ..self
+        }
+    }
 }
 
 impl Path for Circle {
@@ -155,8 +171,12 @@ impl Path for Circle {
             acceleration: Vector3::new(k.nrww * c, k.nrww * s, k.aww * c),
             jerk: Vector3::new(k.rw3 * s, -k.rw3 * c, -k.aw3 * s),
             snap: Vector3::new(k.rw4 * c, k.rw4 * s, -k.aw4 * c),
-            yaw: self.yaw,
-            yaw_rate: 0.0,
+            yaw: if self.along_velocity {
+                self.yaw + k.w * t + std::f64::consts::FRAC_PI_2
+            } else {
+                self.yaw
+            },
+            yaw_rate: if self.along_velocity { k.w } else { 0.0 },
             yaw_acceleration: 0.0,
         }
     }

@@ -71,11 +71,20 @@ pub struct CircleConfig {
     pub z_amplitude_m: f64,
     /// Period \[s\] (default 40), ω = 2π/period.
     pub period_s: f64,
-    /// Constant ψr \[rad\] (default 0).
+    /// Constant ψr \[rad\] (default 0); with `yaw = "velocity"`, the offset from the heading.
     pub yaw_rad: f64,
+    /// `constant` (the paper's) or `velocity` (S41: the heading of the horizontal tangent).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "constant_yaw"))]
+    pub yaw: YawMode,
     /// Start ramp \[s\] (S42; default 0, none).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "no_ramp"))]
     pub ramp_s: f64,
+}
+
+/// `yaw` is written out only when it is not the paper's constant.
+#[cfg(feature = "serde")]
+fn constant_yaw(yaw: &YawMode) -> bool {
+    *yaw == YawMode::Constant
 }
 
 impl Default for CircleConfig {
@@ -89,6 +98,7 @@ impl Default for CircleConfig {
             z_amplitude_m: c.z_amplitude(),
             period_s: c.period(),
             yaw_rad: c.yaw(),
+            yaw: YawMode::Constant,
             ramp_s: 0.0,
         }
     }
@@ -268,7 +278,10 @@ impl PathConfig {
                         format!("path.{key}{index}")
                     })
                 })?;
-                Box::new(circle)
+                match c.yaw {
+                    YawMode::Constant => Box::new(circle),
+                    YawMode::Velocity => Box::new(circle.with_yaw_along_velocity()),
+                }
             }
             PathConfig::Pieces(p) => Box::new(
                 Pieces::new(Vector3::from(p.start_m), p.start_yaw_rad, &p.piece, h)

@@ -228,6 +228,7 @@ impl TryFrom<PathRaw> for PathConfig {
                         "z_mean_m",
                         "z_amplitude_m",
                         "period_s",
+                        "yaw",
                         "yaw_rad",
                         "ramp_s",
                     ],
@@ -241,6 +242,7 @@ impl TryFrom<PathRaw> for PathConfig {
                     z_amplitude_m: r.z_amplitude_m.unwrap_or(d.z_amplitude_m),
                     period_s: r.period_s.unwrap_or(d.period_s),
                     yaw_rad: r.yaw_rad.unwrap_or(d.yaw_rad),
+                    yaw: r.yaw.unwrap_or_default(),
                     ramp_s,
                 })
             }

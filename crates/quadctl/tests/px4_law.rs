@@ -307,3 +307,98 @@ fn set_points_keep_their_limits() {
     );
     assert!((plant.state().body.position - target.position).norm() < 0.5);
 }
+
+/// One position update (S35–S36) against the equations worked by hand: from v = (0.5, 0, 0) at
+/// the origin towards p_r = (1, 2, 0.5), ṗ_r = (0.1, 0, 0), p̈_r = (0.2, 0, 0), ψ_r = 0.3 on the
+/// paper vehicle (m = 0.74 kg, g = 9.81): v_sp = ṗ_r − K_pos e_p = (1.05, 1.9, 0.5), ε_v =
+/// (0.55, 1.9, 0.5), a_sp = p̈_r + K_vP ε_v = (1.19, 3.42, 2.0) (no integral, no derivative yet);
+/// F = m (g + a_z) (a_x, a_y, g)/g, unlimited below 20 N; then the vertical
+/// priority cuts F_z to √(T_max² − r²), r = 0.3 T_max, and F_xy to √(T_max² − F_z²), with
+/// T_max = 8 N.
+#[test]
+fn a_position_update_is_the_equations_worked_by_hand() {
+    use quadctl::control::px4::position::Px4Position;
+    use quadctl::control::px4::{Px4Gains, Px4Settings};
+    use quadctl::model::PlantState;
+    use quadctl::signals::{ActuatorFeedback, Measurement, Reference, TrueState};
+    let (m, g) = (0.74, 9.81);
+    let state = PlantState::from_euler(
+        Vector3::zeros(),
+        Vector3::new(0.5, 0.0, 0.0),
+        Vector3::zeros(),
+        Vector3::zeros(),
+    );
+    let meas = Measurement::exact(
+        0.0,
+        &TrueState::new(state, None),
+        ActuatorFeedback::default(),
+    );
+    let mut r = Reference::hold(Vector3::new(1.0, 2.0, 0.5), 0.3);
+    r.velocity = Vector3::new(0.1, 0.0, 0.0);
+    r.acceleration = Vector3::new(0.2, 0.0, 0.0);
+    let update = |t_max: f64| {
+        let gains = Px4Gains::new(&Px4Settings::default(), 0.0, t_max, [1.0; 3]).unwrap();
+        let mut p = Px4Position::new(gains, m, g, 0.01).unwrap();
+        let sp = p.update(&meas, &r, Limit::Free);
+        (sp, p.integral())
+    };
+    let (sp, integral) = update(20.0);
+    let close = |a: Vector3<f64>, b: Vector3<f64>| (a - b).amax() < 1e-12;
+    assert!(
+        close(sp.velocity, Vector3::new(1.05, 1.9, 0.5)),
+        "{}",
+        sp.velocity
+    );
+    assert!(
+        close(sp.acceleration, Vector3::new(1.19, 3.42, 2.0)),
+        "{}",
+        sp.acceleration
+    );
+    let f = Vector3::new(1.19, 3.42, g) * (m * (g + 2.0) / g);
+    assert!(close(sp.thrust_vector, f), "{} vs {f}", sp.thrust_vector);
+    assert!((sp.thrust - f.norm()).abs() < 1e-12 && !sp.thrust_limited && !sp.tilt_limited);
+    // The attitude set-point: thrust axis along F, x axis ⊥ y_C = (−sin ψ, cos ψ, 0).
+    let rot = sp.attitude.to_rotation_matrix();
+    assert!(close(rot * Vector3::z(), f.normalize()));
+    assert!(
+        (rot * Vector3::x())
+            .dot(&Vector3::new(-0.3f64.sin(), 0.3f64.cos(), 0.0))
+            .abs()
+            < 1e-12
+    );
+    // I_v += K_vI ⊙ ε_v Δ (no anti-windup correction: the thrust produces what is asked).
+    assert!(
+        close(
+            integral,
+            Vector3::new(0.4 * 0.55, 0.4 * 1.9, 2.0 * 0.5) * 0.01
+        ),
+        "{integral}"
+    );
+    // Vertical priority at T_max = 8 N.
+    let (sp, integral) = update(8.0);
+    let reserve: f64 = 0.3 * 8.0;
+    let fz = (64.0 - reserve * reserve).sqrt();
+    let fxy = (64.0 - fz * fz).sqrt();
+    assert!(
+        (sp.thrust_vector.z - fz).abs() < 1e-12,
+        "{}",
+        sp.thrust_vector
+    );
+    assert!((sp.thrust_vector.xy().norm() - fxy).abs() < 1e-12);
+    assert!((sp.thrust_vector.xy().normalize() - f.xy().normalize()).amax() < 1e-12);
+    assert!(sp.thrust == 8.0 && sp.thrust_limited);
+    // The z integrator is frozen at the upper limit (ε_v,z > 0); x–y integrate the error less
+    // the tracking correction (2/K_vP) (a_sp,xy − F_xy/m), the cut thrust producing less than
+    // asked (‖F_xy/m‖ = 2.4/0.74 < ‖a_sp,xy‖ = 3.62).
+    assert!(sp.thrust_vector.xy().norm() / m < Vector3::new(1.19, 3.42, 0.0).norm());
+    assert_eq!(integral.z, 0.0);
+    let arw = (Vector3::new(1.19, 3.42, 0.0)
+        - Vector3::new(sp.thrust_vector.x, sp.thrust_vector.y, 0.0) / m)
+        * (2.0 / 1.8);
+    let expected =
+        (Vector3::new(0.55, 1.9, 0.0) - arw).component_mul(&Vector3::new(0.4, 0.4, 0.0)) * 0.01;
+    assert!(
+        close(Vector3::new(integral.x, integral.y, 0.0), expected),
+        "{integral} vs {expected}"
+    );
+}

@@ -113,3 +113,94 @@ impl Indi {
         self.command(alpha_d)
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::allocation::allocation_matrix;
+    use crate::model::presets::VehiclePreset;
+    use crate::model::PlantState;
+    use crate::signals::{ActuatorFeedback, TrueState};
+    use nalgebra::Vector4;
+
+    fn measurement(
+        rate: Vector3<f64>,
+        speeds: Option<Vector4<f64>>,
+        torque: Vector3<f64>,
+    ) -> Measurement {
+        let s = PlantState::from_euler(Vector3::zeros(), Vector3::zeros(), Vector3::zeros(), rate);
+        let feedback = ActuatorFeedback {
+            torque_body: torque,
+            ..ActuatorFeedback::default()
+        };
+        Measurement::exact(0.0, &TrueState::new(s, speeds), feedback)
+    }
+
+    #[test]
+    fn the_law_is_the_produced_torque_plus_j_times_the_missing_acceleration() {
+        // (S40) with inputs held constant: the filters start at them, ω̇_f = 0, and
+        // τ = τ_f + J α_d exactly.
+        let j = Matrix3::from_diagonal(&Vector3::new(0.004, 0.005, 0.008));
+        let mut indi = Indi::new(8.0, 0.001, j, None).unwrap();
+        let m = measurement(
+            Vector3::new(0.1, -0.2, 0.3),
+            None,
+            Vector3::new(0.05, -0.02, 0.01),
+        );
+        let alpha = Vector3::new(3.0, -1.0, 2.0);
+        for _ in 0..5 {
+            let tau = indi.torque(&alpha, &m);
+            assert!(
+                (tau - (Vector3::new(0.05, -0.02, 0.01) + j * alpha)).amax() < 1e-12,
+                "{tau}"
+            );
+            assert!(indi.alpha_filtered().amax() < 1e-10);
+        }
+        // A rate ramp of 2 rad/s² on x: once the filter has settled ω̇_f = 2, so the law asks
+        // J (α_d − 2) beyond the torque produced.
+        indi.reset();
+        let mut tau = Vector3::zeros();
+        for k in 0..3000 {
+            let m = measurement(
+                Vector3::new(2.0 * k as f64 * 0.001, 0.0, 0.0),
+                None,
+                Vector3::zeros(),
+            );
+            tau = indi.torque(&alpha, &m);
+        }
+        assert!(
+            (indi.alpha_filtered().x - 2.0).abs() < 1e-9,
+            "{}",
+            indi.alpha_filtered()
+        );
+        assert!((tau.x - 0.004 * (3.0 - 2.0)).abs() < 1e-11, "{tau}");
+    }
+
+    #[test]
+    fn the_produced_torque_is_the_rotor_models_on_measured_speeds() {
+        let r = VehiclePreset::Hummingbird.rotors();
+        let a = allocation_matrix(&r.geometry, r.k_m / r.k_eta) * r.k_eta;
+        let moments = a.fixed_rows::<3>(1).into_owned();
+        let indi = Indi::new(8.0, 0.001, Matrix3::identity(), Some(moments)).unwrap();
+        // Equal speeds: no torque. One rotor faster: its lever arm and spin, by hand.
+        let hover = Vector4::repeat(469.2);
+        let m = measurement(Vector3::zeros(), Some(hover), Vector3::new(9.0, 9.0, 9.0));
+        assert!(indi.produced_torque(&m).amax() < 1e-12);
+        let mut w = hover;
+        w[0] = 500.0;
+        let m = measurement(Vector3::zeros(), Some(w), Vector3::zeros());
+        let df = r.k_eta * (500.0f64.powi(2) - 469.2f64.powi(2));
+        let p = r.geometry.positions()[0];
+        let s = r.geometry.spins()[0];
+        let expected = Vector3::new(p.y * df, -p.x * df, s * r.k_m / r.k_eta * df);
+        assert!(
+            (indi.produced_torque(&m) - expected).amax() < 1e-12,
+            "{}",
+            indi.produced_torque(&m)
+        );
+        // Without measured speeds: the applied torque of the feedback.
+        let indi = Indi::new(8.0, 0.001, Matrix3::identity(), None).unwrap();
+        let m = measurement(Vector3::zeros(), Some(w), Vector3::new(0.1, 0.2, 0.3));
+        assert_eq!(indi.produced_torque(&m), Vector3::new(0.1, 0.2, 0.3));
+    }
+}

@@ -77,12 +77,11 @@ pub struct Px4Control {
 impl Px4Control {
     /// The cascade of `gains` for a vehicle of `mass` \[kg\] under `gravity` [m/s²], updated
     /// every `period` \[s\] (the position loop every `gains`' position period, a whole multiple
-    /// of it); `indi` is the INDI loop for [`RateLaw::Indi`].
+    /// of it); with `indi`, that INDI loop is the inner loop (S40), else PX4's rate PID (S38).
     ///
     /// # Errors
     /// A period not finite and > 0; a position period that is not a whole multiple of it (named
-    /// `position_period_s`), a filter cut-off at or above the Nyquist frequency, INDI asked
-    /// without its loop.
+    /// `position_period_s`), a filter cut-off at or above the Nyquist frequency.
     pub fn new(
         gains: Px4Gains,
         mass: f64,
@@ -91,9 +90,14 @@ impl Px4Control {
         indi: Option<Indi>,
     ) -> Result<Self, ParamError> {
         crate::error::check::positive("period", period)?;
-        let ratio = gains.position_period / period;
-        let every = ratio.round();
-        if every < 1.0 || (ratio - every).abs() > 1e-9 * ratio.max(1.0) {
+        // The position loop on the controller's own grid, as every period sits on the plant's.
+        let every = crate::grid::steps(
+            "position_period_s",
+            gains.position_period,
+            period,
+            "controller.period_s",
+        )?;
+        if every == 0 {
             return Err(ParamError::new(
                 "position_period_s",
                 crate::error::Rule::NotOnGrid {
@@ -104,8 +108,9 @@ impl Px4Control {
             ));
         }
         let position = Px4Position::new(gains, mass, gravity, gains.position_period)?;
-        let inner = match (gains.rate_law, indi) {
-            (RateLaw::Pid, _) => Inner::Pid(
+        // The inner loop is INDI exactly when one is given ([`RateLaw`] chooses in the scenario).
+        let inner = match indi {
+            None => Inner::Pid(
                 Px4Rate::new(gains.rate_gains(), gains.rate_d_cutoff_hz, period).map_err(
                     |mut e| {
                         e.name = "rate_d_cutoff_hz".into();
@@ -113,18 +118,12 @@ impl Px4Control {
                     },
                 )?,
             ),
-            (RateLaw::Indi, Some(indi)) => Inner::Indi(indi, gains.indi_rate_gain),
-            (RateLaw::Indi, None) => {
-                return Err(ParamError::new(
-                    "rate",
-                    crate::error::Rule::Other("`indi` needs the INDI loop".into()),
-                ))
-            }
+            Some(indi) => Inner::Indi(indi, gains.indi_rate_gain),
         };
         Ok(Self {
             gains,
             period,
-            position_every: every as u64,
+            position_every: every,
             count: 0,
             position,
             inner,

@@ -155,7 +155,6 @@ pub struct Px4Gains {
     pub(super) rate_ff: Vector3<f64>,
     pub(super) rate_int_limit: f64,
     pub(super) rate_d_cutoff_hz: f64,
-    pub(super) rate_law: RateLaw,
     pub(super) authority: Vector3<f64>,
     pub(super) indi_rate_gain: Vector3<f64>,
 }
@@ -257,7 +256,6 @@ impl Px4Gains {
             rate_ff: s.rate_ff.into(),
             rate_int_limit: s.rate_int_limit,
             rate_d_cutoff_hz: s.rate_d_cutoff_hz,
-            rate_law: s.rate,
             authority: authority.into(),
             indi_rate_gain: s.indi.rate_gain.into(),
         })

@@ -12,6 +12,7 @@ use super::controller::{check_inputs, ControlColumns, ControlRecord, ControlRow,
 use super::flatness::flat_attitude;
 use super::indi::Indi;
 use crate::error::{check, ControlError, ParamError};
+use crate::model::kinematics::euler_from_rotation;
 use crate::signals::{Actuation, Measurement, Reference};
 use nalgebra::{Matrix3, Vector3};
 
@@ -220,15 +221,6 @@ fn unit(v: Vector3<f64>) -> Result<Vector3<f64>, ControlError> {
     }
 }
 
-/// Z-Y-X Euler angles [φ θ ψ] of a rotation matrix (R = Rz(ψ) Ry(θ) Rx(φ)) \[rad\].
-pub(super) fn euler_of(r: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(
-        r[(2, 1)].atan2(r[(2, 2)]),
-        (-r[(2, 0)]).clamp(-1.0, 1.0).asin(),
-        r[(1, 0)].atan2(r[(0, 0)]),
-    )
-}
-
 impl Controller for Se3Control {
     fn name(&self) -> &str {
         NAME
@@ -259,7 +251,7 @@ impl Controller for Se3Control {
                 what: "wrench",
             });
         }
-        let eta_d = euler_of(&rot_d);
+        let eta_d = euler_from_rotation(&rot_d);
         self.record = ControlRecord {
             attitude_ref: eta_d,
             attitude_cmd: eta_d,

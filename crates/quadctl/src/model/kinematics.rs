@@ -194,6 +194,12 @@ pub fn euler_and_trig_from_quaternion(q: &UnitQuaternion<f64>) -> (Vector3<f64>,
     (eta, trig)
 }
 
+/// Euler angles [φ, θ, ψ] \[rad\] of a rotation matrix (body → inertial), by the formulas of
+/// [`euler_from_quaternion`] on its entries (the set-points of the SE(3) and PX4 laws).
+pub fn euler_from_rotation(r: &Matrix3<f64>) -> Vector3<f64> {
+    euler_from_entries(r[(0, 0)], r[(1, 0)], r[(2, 0)], r[(2, 1)], r[(2, 2)])
+}
+
 fn euler_from_entries(r11: f64, r21: f64, r31: f64, r32: f64, r33: f64) -> Vector3<f64> {
     let phi = r32.atan2(r33);
     // `clamp` keeps a NaN a NaN (f64::clamp propagates it), so a broken state stays visible.

@@ -14,9 +14,9 @@ pub use settings::{Px4Gains, Px4Settings, RateLaw};
 
 use super::controller::{check_inputs, ControlColumns, ControlRecord, ControlRow, Controller};
 use super::indi::Indi;
-use super::se3::euler_of;
 use crate::error::{ControlError, ParamError};
 use crate::model::allocation::allocation_matrix;
+use crate::model::kinematics::euler_from_rotation;
 use crate::model::rotors::RotorParams;
 use crate::signals::{Actuation, Limit, Measurement, Reference};
 use attitude::rate_setpoint;
@@ -186,7 +186,8 @@ impl Controller for Px4Control {
             _ => {
                 let sp = self.position.update(m, r, m.feedback.wrench[0]);
                 self.setpoint = Some(sp);
-                self.setpoint_euler = euler_of(&sp.attitude.to_rotation_matrix().into_inner());
+                self.setpoint_euler =
+                    euler_from_rotation(&sp.attitude.to_rotation_matrix().into_inner());
                 sp
             }
         };
